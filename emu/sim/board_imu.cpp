@@ -96,7 +96,8 @@ public:
             return nlohmann::ordered_json{{"start", r.start}, {"end", r.end}, {"limit", rb.limit},
                                           {"fill", size > 0 ? (r.end - r.start) / size : 0.0},
                                           {"records", r.records}, {"ticks", r.ticks},
-                                          {"lost_ticks", r.lost_ticks}, {"straddling_records", r.straddling},
+                                          {"overflow_ticks", r.overflow_ticks}, {"gap_records", r.gap_records},
+                                          {"straddling_records", r.straddling},
                                           {"damaged", r.damaged}};
         };
         s["flash"] = {{"layout_from", fr.from_firmware ? "firmware" : "default"},

@@ -39,13 +39,20 @@ RegionLayout read_region(const std::vector<std::uint8_t>& img, std::uint32_t sta
     while (at + 6 <= limit && at + 6 <= img.size()) {
         const std::uint8_t* b = &img[at];
         if (host::erased_record(b)) break;  // erased: the end
+        if (b[0] == 0xA6 && ((b[0] + b[1] + b[2] + b[3] + b[4] + b[5]) & 0xFF) == 0) {  // a gap record
+            ++r.gap_records;
+            r.straddling += straddles(at) ? 1 : 0;
+            at += 6;
+            r.end = at;
+            continue;
+        }
         const auto rec = host::parse_tick_record(b);
         if (!rec) {  // a tick position that is not a tick record
             r.damaged = true;
             break;
         }
         const std::uint32_t n = rec->count;
-        if (rec->lost) ++r.lost_ticks;
+        if (rec->lost) ++r.overflow_ticks;
         if (at + 6u * (1 + n) > limit) {
             r.damaged = true;
             break;

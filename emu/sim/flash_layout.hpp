@@ -19,7 +19,8 @@ struct RegionLayout {
     std::uint64_t ticks = 0, records = 0;  // tick records; sample records
     std::uint32_t per_tick_min = 0, per_tick_max = 0;
     double per_tick_mean = 0;
-    std::uint64_t lost_ticks = 0;        // tick records whose "samples lost" flag is set
+    std::uint64_t overflow_ticks = 0;    // tick records whose "samples lost" flag is set (FIFO overflow)
+    std::uint64_t gap_records = 0;       // gap records (docs/formats.md): time not recorded
     std::uint64_t straddling = 0;        // records (tick or sample) crossing a 256-byte page
     bool damaged = false;                // a tick position held neither a valid tick record nor 0xFF
 };

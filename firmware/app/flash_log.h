@@ -1,8 +1,10 @@
 /*
- * The flash log (docs/formats.md): two regions of 6-byte records, each tick a tick record
- * followed by the sample records it counts; the first erased (0xFF) tick position ends a
- * region. One job: lay records into the SST25VF064C without ever crossing a 256-byte page
- * (or, with LOGGER_SEED_PAGE_PER_SAMPLE, one page program per 6-byte record as the seed).
+ * The flash log (docs/formats.md): two regions of 6-byte records. At each tick position a
+ * region holds a tick record followed by the sample records it counts, or a gap record; the
+ * first erased (0xFF) tick position ends a region. One job: lay records into the SST25VF064C
+ * without ever crossing a 256-byte page (or, with LOGGER_SEED_PAGE_PER_SAMPLE, one page program
+ * per 6-byte record as the seed), commit each tick once all of it is programmed, and find where
+ * the log ends after any reset, past damage a power loss left.
  */
 #ifndef FIRMWARE_APP_FLASH_LOG_H
 #define FIRMWARE_APP_FLASH_LOG_H
@@ -11,8 +13,15 @@
 
 #define FLOG_REC 6u          /* bytes per record */
 #define FLOG_MAGIC 0xA5u     /* tick record byte 0 */
-#define FLOG_COUNT_MASK 0x7Fu
+#define FLOG_GAP_MAGIC 0xA6u /* gap record byte 0 */
+#define FLOG_COUNT_MASK 0x3Fu /* tick record byte 4 b5..0: sample records that follow (<= 63) */
+#define FLOG_OPEN 0x40u      /* tick record byte 4 b6: set while the tick is being programmed,
+                              * cleared (1 -> 0, a 1-byte program) once all of it is in the
+                              * flash. The checksum is that of the committed byte, so an open
+                              * record never reads valid: a tick cut by a power loss is damage,
+                              * never a tick whose missing samples read as 0xFF data. */
 #define FLOG_LOST 0x80u      /* tick record byte 4 b7: samples were lost before this tick */
+#define FLOG_GAP_UNKNOWN 0xFFFFFFFFul /* gap record: length unknown (reset, power loss) */
 
 typedef struct {
     uint32_t start; /* first byte */
@@ -20,16 +29,25 @@ typedef struct {
     uint32_t pos;   /* next write address */
 } flog_region;
 
-/* Fills rec[0..5]: A5, tick (24 bits, big-endian), count | lost, checksum (bytes sum to 0). */
-void flog_tick_record(uint8_t *rec, uint32_t tick, uint16_t count, int lost);
-/* 1 if rec is a tick record (magic and checksum). */
+/* Fills rec[0..5]: A5, tick (24 bits, big-endian), count | lost | open, checksum of the
+ * committed record (all six bytes with b6 = 0 sum to 0). */
+void flog_tick_record(uint8_t *rec, uint32_t tick, uint16_t count, int lost, int open);
+/* Fills rec[0..5]: A6, gap length in Timer1 counts (32 bits, big-endian), checksum. */
+void flog_gap_record(uint8_t *rec, uint32_t counts);
+/* 1 if rec is a committed tick record (magic, checksum, b6 clear). */
 int flog_tick_valid(const uint8_t *rec);
-/* Walks the region from its start, tick record to tick record, to the first position that
- * is not a valid tick record: sets r->pos. *next_tick becomes at least last tick + 1. */
-void flog_scan(flog_region *r, uint32_t *next_tick);
+/* 1 if rec is a gap record (magic and checksum). */
+int flog_gap_valid(const uint8_t *rec);
+/* Walks the region from its start record to record to the end of the log: sets r->pos to the
+ * first erased tick position after the last whole record (after damage: to the first page
+ * boundary past the damage that reads erased, when no whole record follows it).
+ * *next_tick becomes at least last tick + 1. Returns 1 if the region holds any record. */
+int flog_scan(flog_region *r, uint32_t *next_tick);
 /* 1 if n more bytes fit into the region. */
 int flog_fits(const flog_region *r, uint32_t n);
 /* Appends n bytes (whole records) at r->pos. */
 void flog_write(flog_region *r, const uint8_t *data, uint16_t n);
+/* Commits the open tick record at rec_addr: programs its byte 4 with b6 cleared. */
+void flog_commit(uint32_t rec_addr, uint8_t count_byte);
 
 #endif

@@ -84,8 +84,11 @@ flog_region logger_gyro = {LOGGER_GYRO_START, LOGGER_GYRO_END, LOGGER_GYRO_START
 flog_region logger_accel = {LOGGER_ACCEL_START, LOGGER_ACCEL_END, LOGGER_ACCEL_START};
 
 static uint8_t raw[IMU_FIFO_BYTES - 2u];
-static uint8_t gyro_tick[FLOG_REC * (1u + GYRO_MAX)];
-static uint8_t accel_tick[FLOG_REC * (1u + ACCEL_MAX)];
+/* Per region: [gap record] tick record, samples. The gap record's room is always there. */
+static uint8_t gyro_tick[FLOG_REC * (2u + GYRO_MAX)];
+static uint8_t accel_tick[FLOG_REC * (2u + ACCEL_MAX)];
+#define TICK_AT FLOG_REC          /* the tick record's offset in gyro_tick/accel_tick */
+#define SAMPLES_AT (2u * FLOG_REC) /* the first sample's */
 static uint8_t phase;       /* byte position within the gyro FIFO record stream */
 static uint8_t full_said;   /* "FULL" still to be said */
 static volatile uint8_t awake_ticks; /* Idle instead of Sleep while > 0 (UART activity) */
@@ -93,15 +96,32 @@ static volatile uint8_t abort_xfer;
 static volatile uint8_t cmdq[8];
 static volatile uint8_t cmd_head, cmd_tail;
 
+/* Time not recorded since the last recorded tick, written as a gap record before the next one
+ * (docs/formats.md, "Gap record"): whole Timer1 periods that recorded nothing, the TMR1 phase
+ * an `r` cut off, and whether a reset lost the clock altogether. */
+#define T1_PR 3276u                 /* PR1: 10 Hz from the 32.768 kHz SOSC */
+#define T1_PERIOD (T1_PR + 1u)      /* Timer1 counts per tick (TMR1 0..PR1) */
+static volatile uint32_t unrecorded_periods;
+static uint32_t gap_counts;
+static uint8_t gap_unknown;
+
+#ifdef LOGGER_SEED_PAGE_PER_SAMPLE
+#define TICK_OPEN 0 /* the seed's scheme has no commit */
+#else
+#define TICK_OPEN 1
+#endif
+
 /* ---- acquisition (Timer1 ISR) ---- */
 
 static void acquire(void) {
     uint16_t na = 0, ng = 0, cnt, i;
     int lost_a = 0, lost_g = 0;
-    uint32_t bytes_a, bytes_g;
+    uint32_t bytes_a, bytes_g, at_a, at_g;
+    uint16_t first;
+    int gap;
 
 #ifndef LOGGER_ACCEL_ON_AUX
-    na = mma_read_fifo(&accel_tick[FLOG_REC], &lost_a); /* accelerometer first, as the seed */
+    na = mma_read_fifo(&accel_tick[SAMPLES_AT], &lost_a); /* accelerometer first, as the seed */
 #endif
     cnt = imu_fifo_count();
     if (cnt >= IMU_FIFO_BYTES) { /* overflowed: alignment lost, start over */
@@ -117,12 +137,12 @@ static void acquire(void) {
         for (i = 0; i < cnt; ++i) {
             uint8_t p = phase;
             if (p < 6u) {
-                gyro_tick[FLOG_REC * (1u + ng) + p] = raw[i];
+                gyro_tick[SAMPLES_AT + FLOG_REC * ng + p] = raw[i];
                 if (p == 5u && ng < GYRO_MAX) ++ng;
             }
 #ifdef LOGGER_ACCEL_ON_AUX
             else if (p < 12u) {
-                accel_tick[FLOG_REC * (1u + na) + (p - 6u)] = raw[i];
+                accel_tick[SAMPLES_AT + FLOG_REC * na + (p - 6u)] = raw[i];
                 if (p == 11u && na < ACCEL_MAX) ++na;
             }
 #endif
@@ -131,17 +151,37 @@ static void acquire(void) {
         CYCLES(8u * cnt); /* the de-interleave loop */
     }
 
-    bytes_a = FLOG_REC * (1u + (uint32_t)na);
-    bytes_g = FLOG_REC * (1u + (uint32_t)ng);
+    gap_counts += unrecorded_periods * T1_PERIOD;
+    unrecorded_periods = 0;
+    gap = logger_tick > 0u && (gap_unknown || gap_counts); /* a gap after an earlier tick */
+    bytes_a = FLOG_REC * (1u + (uint32_t)na + (gap ? 1u : 0u));
+    bytes_g = FLOG_REC * (1u + (uint32_t)ng + (gap ? 1u : 0u));
     if (!flog_fits(&logger_gyro, bytes_g) || !flog_fits(&logger_accel, bytes_a)) {
         logger_state = ST_FULL; /* a tick is written whole or not at all */
         full_said = 1;
         return;
     }
-    flog_tick_record(accel_tick, logger_tick, na, lost_a);
-    flog_tick_record(gyro_tick, logger_tick, ng, lost_g);
-    flog_write(&logger_accel, accel_tick, (uint16_t)bytes_a);
-    flog_write(&logger_gyro, gyro_tick, (uint16_t)bytes_g);
+    first = gap ? 0u : TICK_AT;
+    if (gap) {
+        flog_gap_record(accel_tick, gap_unknown ? FLOG_GAP_UNKNOWN : gap_counts);
+        flog_gap_record(gyro_tick, gap_unknown ? FLOG_GAP_UNKNOWN : gap_counts);
+    }
+    gap_counts = 0;
+    gap_unknown = 0;
+    flog_tick_record(&accel_tick[TICK_AT], logger_tick, na, lost_a, TICK_OPEN);
+    flog_tick_record(&gyro_tick[TICK_AT], logger_tick, ng, lost_g, TICK_OPEN);
+    at_a = logger_accel.pos + (TICK_AT - first);
+    at_g = logger_gyro.pos + (TICK_AT - first);
+    flog_write(&logger_accel, &accel_tick[first], (uint16_t)bytes_a);
+    flog_write(&logger_gyro, &gyro_tick[first], (uint16_t)bytes_g);
+#if !TICK_OPEN
+    (void)at_a;
+    (void)at_g;
+#else
+    /* Only now, with every byte of both ticks programmed, do the records become valid. */
+    flog_commit(at_a, accel_tick[TICK_AT + 4u]);
+    flog_commit(at_g, gyro_tick[TICK_AT + 4u]);
+#endif
     ++logger_tick;
     ++logger_ticks_written;
 }
@@ -150,6 +190,7 @@ ISR(_T1Interrupt) {
     SFR_CLR(IFS0, IFS0_T1IF);
     if (awake_ticks) --awake_ticks;
     if (logger_state == ST_RECORDING) acquire();
+    else ++unrecorded_periods;
 }
 
 /* ---- commands (UART1 RX ISR queues, main executes) ---- */
@@ -265,11 +306,17 @@ static void transfer(void) {
 }
 
 static void execute(uint8_t c) {
-    SFR_CLR(IEC0, IEC0_T1IE); /* no tick while main uses the buses */
+    uint16_t phase_counts;
+    SFR_CLR(IEC0, IEC0_T1IE); /* no tick while main uses the buses; one due waits (T1IF) */
     switch (c) {
     case 'r': /* timer and sensor reset: restart acquisition */
+        phase_counts = SFR_RD(TMR1);
         SFR_WR(TMR1, 0);
+        if (SFR_RD(IFS0) & IFS0_T1IF) ++unrecorded_periods; /* one ended while masked */
         SFR_CLR(IFS0, IFS0_T1IF);
+        /* The next tick comes a full period after now: what TMR1 had counted is not recorded. */
+        gap_counts += unrecorded_periods * T1_PERIOD + phase_counts;
+        unrecorded_periods = 0;
         if (sensors_asleep && logger_state != ST_FULL) sensors_start();
         reset_sensors();
         if (logger_state != ST_FULL) logger_state = ST_RECORDING;
@@ -281,6 +328,9 @@ static void execute(uint8_t c) {
         logger_gyro.pos = logger_gyro.start;
         logger_accel.pos = logger_accel.start;
         logger_tick = 0;
+        gap_counts = 0; /* a new log: no time before it to account for */
+        gap_unknown = 0;
+        unrecorded_periods = 0;
         if (logger_state == ST_FULL) logger_state = ST_STOPPED;
         reset_sensors();
         uart1_puts("OK e\r\n");
@@ -293,11 +343,11 @@ static void execute(uint8_t c) {
     default: /* 't': stop recording, then send the log */
         if (logger_state == ST_RECORDING) logger_state = ST_STOPPED;
         sensors_standby();
+        SFR_SET(IEC0, IEC0_T1IE); /* not recording: the tick only counts periods, off the buses */
         transfer();
         break;
     }
-    SFR_CLR(IFS0, IFS0_T1IF);
-    SFR_SET(IEC0, IEC0_T1IE);
+    SFR_SET(IEC0, IEC0_T1IE); /* a tick that came meanwhile runs now, late but not lost */
 }
 
 
@@ -321,8 +371,9 @@ int main(void) {
     sst25_chip_erase();
     sst25_wait_ready();
 #endif
-    flog_scan(&logger_gyro, &next);
-    flog_scan(&logger_accel, &next);
+    /* Both scans run: each region's end is its own. A log that already holds records gets a
+     * gap of unknown length before the first new tick: no clock survives a reset. */
+    gap_unknown = (uint8_t)(flog_scan(&logger_gyro, &next) | flog_scan(&logger_accel, &next));
     logger_tick = next;
 
     sensors_start();
@@ -331,7 +382,7 @@ int main(void) {
 
     SFR_CLR(IFS0, IFS0_U1RXIF);
     SFR_SET(IEC0, IEC0_U1RXIE);
-    timer1_start_sosc(3276); /* 10 Hz from the SOSC, counts in Sleep */
+    timer1_start_sosc(T1_PR); /* 10 Hz from the SOSC, counts in Sleep */
 
     for (;;) {
         while (cmd_tail != cmd_head) {

@@ -36,15 +36,22 @@ struct Tick {
 };
 using Sample = std::array<std::uint8_t, 6>;
 
+struct Gap {
+    std::uint32_t counts;      // Timer1 counts not recorded; 0xFFFFFFFF = unknown (a reset)
+    std::uint32_t before_tick; // index into ticks of the tick it precedes
+};
+
 struct Region {
     std::vector<Tick> ticks;
+    std::vector<Gap> gaps;
     std::vector<std::vector<Sample>> samples;  // per tick
     std::uint32_t end = 0;                     // first erased tick position (or the region end)
     bool ok = true;                            // every tick record valid
 };
 
-// docs/formats.md: tick record A5, tick (24-bit BE), count (b6..0) | lost (b7), checksum
-// (all six bytes sum to 0 mod 256); then count 6-byte samples; 6 x FF at a tick position ends.
+// docs/formats.md: tick record A5, tick (24-bit BE), count (b5..0) | open (b6, 0 once
+// committed) | lost (b7), checksum (all six bytes sum to 0 mod 256); then count 6-byte
+// samples. Gap record A6, 32-bit BE Timer1 counts, checksum. 6 x FF at a step position ends.
 Region decode(const std::vector<std::uint8_t>& img, std::uint32_t start, std::uint32_t end) {
     Region r;
     std::uint32_t p = start;
@@ -56,11 +63,18 @@ Region decode(const std::vector<std::uint8_t>& img, std::uint32_t start, std::ui
             sum += img[p + i];
         }
         if (erased) break;
-        if (img[p] != 0xA5 || (sum & 0xFF) != 0) {
+        if (img[p] == 0xA6 && (sum & 0xFF) == 0) {
+            r.gaps.push_back({static_cast<std::uint32_t>(img[p + 1]) << 24 | static_cast<std::uint32_t>(img[p + 2]) << 16 |
+                                  static_cast<std::uint32_t>(img[p + 3]) << 8 | img[p + 4],
+                              static_cast<std::uint32_t>(r.ticks.size())});
+            p += 6;
+            continue;
+        }
+        if (img[p] != 0xA5 || (sum & 0xFF) != 0 || (img[p + 4] & 0x40) != 0) {
             r.ok = false;
             break;
         }
-        Tick t{static_cast<std::uint32_t>(img[p + 1] << 16 | img[p + 2] << 8 | img[p + 3]), img[p + 4] & 0x7F,
+        Tick t{static_cast<std::uint32_t>(img[p + 1] << 16 | img[p + 2] << 8 | img[p + 3]), img[p + 4] & 0x3F,
                (img[p + 4] & 0x80) != 0, p};
         p += 6;
         std::vector<Sample> s;
@@ -235,6 +249,12 @@ TEST_CASE("logger: the log survives a software reset and recording continues aft
     for (std::size_t i = 1; i < g.ticks.size(); ++i) CHECK(g.ticks[i].number == g.ticks[i - 1].number + 1);
     CHECK(a.ticks.size() == g.ticks.size());
     CHECK(h.global<std::uint32_t>("logger_ticks_written") + 20 == g.ticks.size());  // this boot's + the first's
+    // The reboot is a gap of unknown length before tick 20, in both regions (formats.md).
+    for (const Region* r : {&g, &a}) {
+        REQUIRE(r->gaps.size() == 1);
+        CHECK(r->gaps[0].counts == 0xFFFFFFFFu);
+        CHECK(r->gaps[0].before_tick == 20);
+    }
     CHECK(board.flash.hazard_count() == 0);
     CHECK(h.diag.errors() == 0);
 }
@@ -287,6 +307,15 @@ TEST_CASE("logger: s stops recording, r restarts it, e erases the flash") {
         CHECK(g.ticks.size() == 15);  // 10 before s, 5 after r; numbers continue
         CHECK(a.ticks[10].count >= 7);  // the restart tick: the accelerometer's turn-on time
         CHECK(g.ticks.back().number == 14);
+        // The 1 s stop is a gap record before tick 10, in both regions: the r at ~2.02 s
+        // restarts Timer1, tick 10 comes one period after it, and tick 9 was at ~1.0 s.
+        for (const Region* r : {&g, &a}) {
+            REQUIRE(r->gaps.size() == 1);
+            CHECK(r->gaps[0].before_tick == 10);
+            CHECK(r->gaps[0].counts / 32768.0 > 0.95);
+            CHECK(r->gaps[0].counts / 32768.0 < 1.10);
+        }
+        CHECK(g.gaps[0].counts == a.gaps[0].counts);
     }
     send(board, 2.6, "e");
     h.run_for(0.5);  // to 3.05 s

@@ -401,6 +401,14 @@ TEST_CASE("logger: accelerometer through the gyro's aux master (J2/J3 2-3)") {
     REQUIRE(g.ticks.size() == 20);
     for (std::size_t i = 0; i < g.ticks.size(); ++i) CHECK(a.ticks[i].count == g.ticks[i].count);
     check_recording(h, board, g, a);
+    // The aux words lag (formats.md): the records before the aux master has read a converted
+    // MMA8451Q sample are zeros - one for the lag, two more for the MMA8451Q's turn-on (the
+    // first conversion 2/ODR + 1 ms after ACTIVE) - then none: every later record is +1 g.
+    std::size_t zeros = 0;
+    while (zeros < a.samples[0].size() && a.samples[0][zeros] == Sample{}) ++zeros;
+    CHECK(zeros == 3);
+    for (std::size_t i = zeros; i < a.samples[0].size(); ++i)
+        CHECK(std::abs(axis(a.samples[0][i], 2) / 4 - 4096) < 100);
 }
 
 // Determinism: the test runs itself twice as a child process (the helper case below does the

@@ -12,8 +12,11 @@
  *   FIFO with FIFO_FOOTER (a read leaves the footer word). Flash unprotected (WRSR 00).
  * - Timer1 on the 32.768 kHz SOSC (counts in Sleep), PR1 3276: a tick every 0.100006 s. Its
  *   ISR reads the accelerometer FIFO (F_STATUS, then all samples), then the gyro FIFO
- *   (FIFO_COUNT, then all but the footer word), builds one tick per region in RAM (tick record
- *   + samples) and programs it, split at 256-byte page boundaries (flash_log.c).
+ *   (FIFO_COUNT, then all but the footer word), builds one tick per region in RAM ([gap record]
+ *   tick record + samples) and programs it, split at 256-byte page boundaries, then commits
+ *   both tick records (flash_log.c): a power cut never leaves a tick that reads whole but is not.
+ * - Time not recorded (stopped, an r's cut-off TMR1 phase, a reset) is a gap record before the
+ *   next tick: tick numbers count recorded ticks, the gap records say when (docs/formats.md).
  * - UART1 RX ISR queues the commands r, e, s, t; main executes them and sleeps otherwise.
  *   Before Sleep: TX drained (TRMT), U1MODE.WAKE set: the PC's first character (send "\0")
  *   wakes the part; main then Idles (UART running) for 2-3 ticks after any UART activity.

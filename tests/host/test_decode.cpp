@@ -142,7 +142,7 @@ TEST_CASE("decode: a UART capture decodes to the same ticks as the flash, after 
     const DecodedLog log = decode_uart(u);
     CHECK(log.format == LogFormat::uart);
     CHECK(log.clean());
-    CHECK(log.crc_ok);
+    CHECK(log.crc == CrcState::ok);
     CHECK(log.gyro.crc_ok == true);
     CHECK(log.accel.crc_ok == true);
     CHECK(log.gyro.declared_len == gb.size());
@@ -158,7 +158,7 @@ TEST_CASE("decode: an empty log transfers as two empty sections") {
     const Bytes u = uart_stream({}, {});
     const DecodedLog log = decode_uart(u);
     CHECK(log.damaged.empty());
-    CHECK(log.crc_ok);
+    CHECK(log.crc == CrcState::ok);
     CHECK(log.tick_count() == 0);
 }
 

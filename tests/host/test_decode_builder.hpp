@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@ struct Tick {
     std::uint32_t number = 0;
     std::vector<Words> samples;
     bool overflow = false;
+    std::optional<std::uint32_t> gap_before;  // a gap record before this tick (Timer1 counts)
 };
 
 // Tick record: A5, tick number (24 bits, big-endian), count | overflow << 7, checksum (the six
@@ -30,6 +32,21 @@ struct Tick {
 inline void put_tick_record(Bytes& b, std::uint32_t n, unsigned count, bool overflow) {
     const std::uint8_t r[5] = {0xA5, static_cast<std::uint8_t>(n >> 16), static_cast<std::uint8_t>(n >> 8),
                                static_cast<std::uint8_t>(n), static_cast<std::uint8_t>(count | (overflow ? 0x80 : 0))};
+    unsigned sum = 0;
+    for (auto x : r) {
+        b.push_back(x);
+        sum += x;
+    }
+    b.push_back(static_cast<std::uint8_t>(0x100 - (sum & 0xFF)));
+}
+
+// Gap record (docs/formats.md): A6, length in Timer1 counts (32 bits, big-endian; FFFFFFFF =
+// unknown), checksum (the six bytes sum to 0 mod 256).
+constexpr std::uint32_t kUnknownGap = 0xFFFFFFFF;
+inline void put_gap_record(Bytes& b, std::uint32_t length_counts) {
+    const std::uint8_t r[5] = {0xA6, static_cast<std::uint8_t>(length_counts >> 24),
+                               static_cast<std::uint8_t>(length_counts >> 16), static_cast<std::uint8_t>(length_counts >> 8),
+                               static_cast<std::uint8_t>(length_counts)};
     unsigned sum = 0;
     for (auto x : r) {
         b.push_back(x);
@@ -48,6 +65,7 @@ inline void put_words(Bytes& b, const Words& w) {
 inline Bytes region_bytes(const std::vector<Tick>& ticks) {
     Bytes b;
     for (const auto& t : ticks) {
+        if (t.gap_before) put_gap_record(b, *t.gap_before);
         put_tick_record(b, t.number, static_cast<unsigned>(t.samples.size()), t.overflow);
         for (const auto& s : t.samples) put_words(b, s);
     }

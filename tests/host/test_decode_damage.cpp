@@ -165,7 +165,7 @@ TEST_CASE("damage (UART): a dropped byte in a tick's samples loses that tick") {
     CHECK(log.accel.lost_ticks.empty());
     CHECK(log.gyro.crc_ok == false);
     CHECK(log.accel.crc_ok == true);
-    CHECK(!log.crc_ok);
+    CHECK(log.crc == CrcState::mismatch);
     CHECK(all_damage(log).find("479 data bytes where its header says 480 (1 bytes dropped)") != std::string::npos);
     CHECK(all_damage(log).find("bytes were dropped inside the tick") != std::string::npos);
     check_intact(log.gyro, kG);
@@ -211,7 +211,7 @@ TEST_CASE("damage (UART): a flipped bit in a sample fails the CRC, no tick can b
     u[uart_gyro_data() + 4 * kGt + 6 + 3] ^= 0x04;
     const DecodedLog log = decode_uart(u);
     CHECK(log.gyro.crc_ok == false);
-    CHECK(!log.crc_ok);
+    CHECK(log.crc == CrcState::mismatch);
     CHECK(!log.clean());
     CHECK(log.gyro.lost_ticks.empty());
     CHECK(log.gyro.ticks.size() == 8);

@@ -87,7 +87,7 @@ TEST_CASE("decode (emulator): flash.bin and uart.bin of the same run decode to t
     const DecodedLog u = decode_uart(read_file_bytes(dir + "/uart.bin"));
     CHECK(f.clean());
     CHECK(u.clean());
-    CHECK(u.crc_ok);
+    CHECK(u.crc == CrcState::ok);
     REQUIRE(u.transfers.size() == 1);
     CHECK(u.transfers[0].complete);
     CHECK(f.tick_count() >= 30);
@@ -171,4 +171,49 @@ TEST_CASE("decode (emulator): --align-to puts the decoded time on the truth's cl
     const double al = sa["orientation"]["inclination_rmse_deg"], raw = sr["orientation"]["inclination_rmse_deg"];
     CHECK(al == doctest::Approx(ss["orientation"]["inclination_rmse_deg"].get<double>()).epsilon(0.02));
     CHECK(al < raw);
+}
+
+TEST_CASE("decode (emulator): a power loss 5 ms into tick 20's ISR loses only the gyro's tick 20") {
+    // walk.yaml without the PC's `r`: the supply fails at 2.109247 s, after the accelerometer's
+    // part of tick 20 was programmed and before the gyro's; after the restart both regions go
+    // on with tick 21. Gyro tick 19 is whole and decoded (it was reported lost before).
+    const Run run("scenarios/walk.yaml",
+                  "--set duration_s=4 --set 'host=[]' --set 'device.battery.dropouts=[{at_s: 2.109247, duration_s: 0.3}]'",
+                  "power-loss");
+    const DecodedLog log = decode_flash(read_file_bytes(run.dir + "/flash.bin"));
+    std::string d;
+    for (const auto& x : log.damaged) d += x.what + "\n";
+    INFO(d);
+    CHECK(log.gyro.lost_ticks == std::vector<std::uint32_t>{20});
+    CHECK(log.accel.lost_ticks.empty());
+    CHECK(!log.clean());
+    std::vector<std::uint32_t> g;
+    for (const auto& t : log.gyro.ticks) g.push_back(t.tick);
+    CHECK(std::find(g.begin(), g.end(), 19u) != g.end());
+    CHECK(std::find(g.begin(), g.end(), 21u) != g.end());
+}
+
+TEST_CASE("decode (emulator): a NACKing accelerometer - a warning, rate not measured, imu.csv keeps the gyro rows") {
+    const Run run("scenarios/walk.yaml", "--set duration_s=10 --firmware logger_test_sa0_low", "nack");
+    const DecodedLog log = decode_flash(read_file_bytes(run.dir + "/flash.bin"));
+    CHECK(log.accel.ticks.size() >= 95);
+    CHECK(log.accel.sample_count() == 0);
+    CHECK(log.gyro.sample_count() > 800);
+    CHECK(!log.clean());
+    REQUIRE(!log.warnings.empty());
+    CHECK(log.warnings[0].find("accel: ") != std::string::npos);
+    const std::string json = run.dir + "/d.json", out = run.dir + "/d.csv";
+    CHECK(run_emu("decode '" + run.dir + "/flash.bin' --out '" + out + "' --json '" + json + "'", run.dir + "/d.txt") == 1);
+    CHECK(read_text(run.dir + "/d.txt").find("rate not measured") != std::string::npos);
+    std::ifstream jf(json);
+    const nlohmann::json j = nlohmann::json::parse(jf);
+    CHECK(j["accel"]["rate_hz"].is_null());
+    CHECK(j["clean"] == false);
+    CHECK(j["rows"].get<std::size_t>() > 800);
+    CHECK(read_text(out).find(",nan,nan,nan,") != std::string::npos);
+    std::ifstream sf(run.dir + "/summary.json");
+    const nlohmann::json s = nlohmann::json::parse(sf);
+    CHECK(s["pc"]["accel_rate_hz"].is_null());
+    CHECK(s["pc"]["clean"] == false);
+    CHECK(s["pc"]["rows"].get<std::size_t>() > 800);
 }

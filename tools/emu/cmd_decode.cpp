@@ -1,6 +1,7 @@
 // `emu decode`: a flash image or a UART capture into imu.csv (and ticks.csv, a JSON report),
 // in the seed's or the resampled time base, calibrated if asked (tools/host: log_decode,
 // timebase, calibration; docs/decode.md).
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -34,11 +35,13 @@ constexpr const char* kHelp =
     "  emu decode flash.bin --out imu.csv --calibration cal.json      apply emu calibrate's cal.json\n"
     "  emu decode out/walk/flash.bin --out imu.csv --align-to out/walk/truth.csv\n"
     "        on the truth's clock (decoded time 0 is the logger's Timer1 start), for emu score\n\n"
-    "Exit codes: 0 clean, 1 damaged or lost data (what is intact is still written), 2 unusable input or\n"
-    "bad arguments.";
+    "A UART capture may hold several transfers: the last complete one is decoded (a later, cut one is a\n"
+    "warning); --transfer N (1 = the first, as listed in --json's transfers) or --transfer last picks another.\n\n"
+    "Exit codes: 0 clean, 1 damaged or lost data, or a warning (what is intact is still written), 2 unusable\n"
+    "input or bad arguments.";
 
 struct Options {
-    std::string input, out, ticks, json, calibration, timebase = "resample", format = "auto", align_to;
+    std::string input, out, ticks, json, calibration, timebase = "resample", format = "auto", align_to, transfer;
     bool quiet = false;
 };
 
@@ -58,7 +61,25 @@ int run(const Options& o) {
         const LogFormat fmt_ = o.format == "flash" ? LogFormat::flash
                                : o.format == "uart" ? LogFormat::uart
                                                     : detect_format(bytes);
-        log = fmt_ == LogFormat::flash ? decode_flash(bytes) : decode_uart(bytes);
+        UartOptions uo;
+        if (o.transfer == "last") {
+            uo.pick = UartOptions::Pick::last;
+        } else if (!o.transfer.empty()) {
+            std::size_t used = 0;
+            unsigned long n = 0;
+            try {
+                n = std::stoul(o.transfer, &used);
+            } catch (const std::exception&) {
+                used = 0;
+            }
+            if (used != o.transfer.size() || n == 0)
+                throw DecodeError(fmt::format("--transfer {}: give a transfer number (1, 2, ...) or last", o.transfer));
+            uo.pick = UartOptions::Pick::index;
+            uo.index = n - 1;
+        }
+        if (!o.transfer.empty() && fmt_ != LogFormat::uart)
+            throw DecodeError(fmt::format("--transfer {}: {} is a flash image, which holds no transfers", o.transfer, o.input));
+        log = fmt_ == LogFormat::flash ? decode_flash(bytes) : decode_uart(bytes, uo);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "emu decode: %s\n", e.what());
         return 2;
@@ -67,6 +88,7 @@ int run(const Options& o) {
     for (const auto& d : log.damaged)
         std::fprintf(stderr, "emu decode: %s: damaged at offset 0x%llX (%s): %s\n", o.input.c_str(),
                      static_cast<unsigned long long>(d.offset), d.region.c_str(), d.what.c_str());
+    for (const auto& w : log.warnings) std::fprintf(stderr, "emu decode: %s: warning: %s\n", o.input.c_str(), w.c_str());
     for (const auto* s : {&log.accel, &log.gyro}) {
         const char* name = s == &log.accel ? "accel" : "gyro";
         if (!s->lost_ticks.empty())
@@ -101,8 +123,10 @@ int run(const Options& o) {
         write_imu_csv(o.out, imu);
         if (!o.ticks.empty()) write_ticks_csv(o.ticks, log);
         report["timebase"] = timebase_name(tb);
-        report["accel"]["rate_hz"] = tr.accel_rate_hz;
-        report["gyro"]["rate_hz"] = tr.gyro_rate_hz;
+        // NaN (no sample: not measured) is not JSON: null.
+        const auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); };
+        report["accel"]["rate_hz"] = num(tr.accel_rate_hz);
+        report["gyro"]["rate_hz"] = num(tr.gyro_rate_hz);
         if (tb == Timebase::resample) {
             report["accel"]["via_aux"] = tr.accel_aux;
             report["accel"]["segments"] = tr.accel_segments;
@@ -128,14 +152,31 @@ int run(const Options& o) {
         std::printf("emu decode: %s (%s)%s\n", o.input.c_str(), format_name(log.format), ok ? "" : "  DAMAGED OR LOST DATA");
         std::printf("  ticks          %zu (%u..%u)\n", log.tick_count(), log.first_tick, log.last_tick);
         const auto line = [&](const char* name, const SensorLog& s, double rate) {
-            std::printf("  %-6s %9zu samples  %5.2f per tick  %8.3f Hz  %zu lost ticks\n", name, s.sample_count(),
+            const std::string r = std::isfinite(rate) ? fmt::format("{:8.3f} Hz", rate) : std::string("rate not measured");
+            std::printf("  %-6s %9zu samples  %5.2f per tick  %s  %zu lost ticks\n", name, s.sample_count(),
                         s.ticks.empty() ? 0.0 : static_cast<double>(s.sample_count()) / static_cast<double>(s.ticks.size()),
-                        rate, s.lost_ticks.size());
+                        r.c_str(), s.lost_ticks.size());
         };
         line("accel", log.accel, tr.accel_rate_hz);
         line("gyro", log.gyro, tr.gyro_rate_hz);
-        if (log.format == LogFormat::uart)
-            std::printf("  CRC            %s\n", log.crc_ok ? "ok" : "MISMATCH");
+        if (log.format == LogFormat::uart) {
+            const auto sec = [](const SensorLog& s) {
+                return !s.crc_ok ? "not received" : *s.crc_ok ? "ok" : "MISMATCH";
+            };
+            std::printf("  CRC            %s (gyro %s, accel %s)\n",
+                        log.crc == CrcState::ok         ? "ok"
+                        : log.crc == CrcState::mismatch ? "MISMATCH"
+                                                        : "NOT RECEIVED",
+                        sec(log.gyro), sec(log.accel));
+            std::printf("  transfer       %zu of %zu at offset 0x%llX%s\n", log.transfer_index + 1, log.transfers.size(),
+                        static_cast<unsigned long long>(log.transfer_offset),
+                        log.transfers.size() > 1 ? " (--transfer N or last picks another)" : "");
+        }
+        for (const auto& g : log.gaps)
+            std::printf("  gap            before tick %u: %s\n", g.before_tick,
+                        g.length_counts ? fmt::format("{:.6f} s", g.length_s()).c_str()
+                                        : "unknown (a restart; timed as zero)");
+        if (!log.warnings.empty()) std::printf("  warnings       %zu (stderr)\n", log.warnings.size());
         std::printf("  %-14s %zu rows, %s time base%s\n", o.out.c_str(), tr.rows, timebase_name(tb),
                     cal ? ", calibrated" : "");
         if (report.contains("time_offset_s"))
@@ -167,6 +208,9 @@ HostCommand add_decode_command(CLI::App& app) {
     c.sub->add_option("--format", o->format, "input format: auto (by size and content), flash or uart")
         ->check(CLI::IsMember({"auto", "flash", "uart"}))
         ->capture_default_str();
+    c.sub->add_option("--transfer", o->transfer,
+                      "UART: which transfer to decode: N (1 = the first in the capture) or last; default the last "
+                      "complete one");
     c.sub->add_flag("--quiet,-q", o->quiet, "no summary on stdout (damage still goes to stderr)");
     c.run = [o] { return run(*o); };
     return c;

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <set>
 
 #include <fmt/format.h>
@@ -28,8 +29,27 @@ std::size_t DecodedLog::tick_count() const {
 }
 
 bool DecodedLog::clean() const {
-    return damaged.empty() && gyro.present && accel.present && gyro.lost_ticks.empty() && accel.lost_ticks.empty() &&
-           crc_ok;
+    return damaged.empty() && warnings.empty() && gyro.present && accel.present && gyro.lost_ticks.empty() &&
+           accel.lost_ticks.empty() && (crc == CrcState::ok || crc == CrcState::none);
+}
+
+double DecodedLog::tick_time_s(std::uint32_t tick, double period_s) const {
+    double t = host::tick_time_s(tick, period_s);
+    for (const auto& g : gaps) {
+        if (g.before_tick > tick) break;
+        t += g.length_s();
+    }
+    return t;
+}
+
+const char* crc_state_name(CrcState c) {
+    switch (c) {
+        case CrcState::ok: return "ok";
+        case CrcState::mismatch: return "mismatch";
+        case CrcState::not_received: return "not received";
+        case CrcState::none: break;
+    }
+    return "none";
 }
 
 std::uint16_t crc16_ccitt_false(const std::uint8_t* d, std::size_t n) {
@@ -104,6 +124,12 @@ std::optional<Rec> tick_rec(const std::uint8_t* r, unsigned max_count) {
     return x;
 }
 
+std::optional<std::uint32_t> gap_rec(const std::uint8_t* r) {
+    if (r[0] != 0xA6 || sum6(r) != 0) return std::nullopt;
+    return static_cast<std::uint32_t>(r[1]) << 24 | static_cast<std::uint32_t>(r[2]) << 16 |
+           static_cast<std::uint32_t>(r[3]) << 8 | r[4];
+}
+
 }  // namespace
 
 std::optional<TickRecordFields> parse_tick_record(const std::uint8_t* r, unsigned max_count) {
@@ -114,6 +140,12 @@ std::optional<TickRecordFields> parse_tick_record(const std::uint8_t* r, unsigne
 
 bool erased_record(const std::uint8_t* r) { return erased6(r); }
 
+std::optional<GapRecordFields> parse_gap_record(const std::uint8_t* r) {
+    const auto g = gap_rec(r);
+    if (!g) return std::nullopt;
+    return GapRecordFields{*g};
+}
+
 namespace {
 
 std::string hex6(const std::uint8_t* r, std::size_t avail) {
@@ -122,19 +154,35 @@ std::string hex6(const std::uint8_t* r, std::size_t avail) {
     return s;
 }
 
-// Parses one region (flash) or section (UART) of tick records and samples, by position.
+// Parses one region (flash) or section (UART) of tick records, gap records and samples, by
+// position.
 class RegionParser {
 public:
-    // `may_shift`: bytes may have been dropped or added (a UART section whose length is not the
-    // one its header gives, or whose CRC fails: a drop and an addition can leave the length
-    // right). Then a tick followed by a broken record cannot be shown intact: its last samples
-    // may hold the next record's bytes. In the flash damage is in place, and such a tick is used.
-    // `end_trusted`: the data end is where the section really ends (found by the marker after
-    // it, or by its CRC), so a tick that ends exactly there is confirmed.
-    RegionParser(const std::uint8_t* d, std::size_t n, std::uint64_t base, const char* name, bool flash, bool may_shift,
-                 bool end_trusted, unsigned max_count, SensorLog& out, std::vector<Damage>& dmg)
-        : d_(d), n_(n), base_(base), name_(name), flash_(flash), may_shift_(may_shift), end_trusted_(end_trusted),
-          max_(max_count), out_(out), dmg_(dmg) {}
+    struct Config {
+        std::uint64_t base = 0;        // byte offset of d[0] in the input file (for messages)
+        std::uint32_t flash_addr = 0;  // flash address of d[0] (page boundaries; a UART section's data are the
+                                       // region's bytes from its start)
+        const char* name = "gyro";
+        bool accel = false;            // the accelerometer region: an erased (FF) LSB byte cannot be data
+        bool flash = true;
+        // `may_shift`: bytes may have been dropped or added (a UART section whose length is not the
+        // one its header gives, or whose CRC fails or never arrived: a drop and an addition can leave
+        // the length right). Then a tick followed by a broken record cannot be shown intact: its last
+        // samples may hold the next record's bytes. In the flash damage is in place, and such a tick
+        // is used when the broken record is where the next tick record belongs.
+        bool may_shift = false;
+        // `end_trusted`: the data end is where the section really ends (found by the marker after
+        // it, by its CRC, by its length when the capture was cut after it, or where a cut capture
+        // stops), so a tick that ends exactly there is confirmed.
+        bool end_trusted = true;
+        // `cut`: a UART section whose bytes stop where the capture was cut (the capture ends, or
+        // ABORT): a tick followed by the first bytes of the next tick record is confirmed by them.
+        bool cut = false;
+        unsigned max_count = kMaxGyroPerTick;
+    };
+
+    RegionParser(const std::uint8_t* d, std::size_t n, const Config& c, SensorLog& out, std::vector<Damage>& dmg)
+        : d_(d), n_(n), c_(c), out_(out), dmg_(dmg) {}
 
     struct Result {
         bool damaged_before_first = false;   // damage came before the first accepted tick
@@ -146,12 +194,34 @@ public:
         bool after_resync = false;
         while (p < n_) {
             if (p + 6 > n_) {
-                if (!flash_) damage(p, fmt::format("{} stray bytes after the last tick", n_ - p));
+                if (!c_.flash) damage(p, fmt::format("{} stray bytes after the last tick", n_ - p));
                 break;  // flash: the region's last bytes, too few for a record
             }
             const std::uint8_t* r = d_ + p;
-            if (flash_ && erased6(r)) break;  // the end of the region
-            const std::optional<Rec> rec = tick_rec(r, max_);
+            if (erased6(r)) {
+                // The end of the region, unless the firmware resumed at a later page boundary after
+                // damage (docs/formats.md): then this is an erased gap.
+                const auto found = resume_at_page(p);
+                if (found) {
+                    damage(p, fmt::format("erased gap at a tick position: {} bytes of FF from offset 0x{:X} to the page "
+                                          "boundary 0x{:X}, where the log resumes with {} (the firmware continues at the "
+                                          "next erased page after a damaged record)",
+                                          found->q - p, c_.base + p, c_.base + found->q, found->what()));
+                    p = found->q;
+                    after_resync = true;
+                    continue;
+                }
+                if (c_.flash) break;
+                // A UART section ends at the write position: erased bytes inside it are damage.
+            }
+            if (const auto gap = gap_rec(r)) {
+                if (next_ok(p + 6, last_num_, 2)) {
+                    accept_gap(p, *gap);
+                    p += 6;
+                    continue;
+                }
+            }
+            const std::optional<Rec> rec = erased6(r) ? std::nullopt : tick_rec(r, c_.max_count);
             if (!rec || (last_num_ >= 0 && rec->num <= static_cast<std::uint32_t>(last_num_))) {
                 const std::string why = describe(r, rec);
                 const auto found = resync(p + 1);
@@ -159,9 +229,9 @@ public:
                     damage(p, why + "; " + nothing_after(p));
                     break;
                 }
-                damage(p, why + fmt::format("; resumed at tick {} at offset 0x{:X} ({} bytes skipped)", found->second.num,
-                                            base_ + found->first, found->first - p));
-                p = found->first;
+                damage(p, why + fmt::format("; resumed at {} at offset 0x{:X} ({} bytes skipped)", found->what(),
+                                            c_.base + found->q, found->q - p));
+                p = found->q;
                 after_resync = true;
                 continue;
             }
@@ -177,7 +247,15 @@ public:
             if (confirmed(p, *rec)) {
                 if (last_num_ >= 0 && !after_resync && rec->num != static_cast<std::uint32_t>(last_num_) + 1)
                     damage(p, fmt::format("tick numbers jump from {} to {}", last_num_, rec->num));
-                accept(p, *rec);
+                take(p, *rec);
+                if (end < n_ && end + 6 > n_ && !c_.flash) {
+                    // A cut capture: the next record's first bytes arrived, and confirm this tick.
+                    damage(end, fmt::format("the data end {} bytes into tick {}'s record (the transfer was cut)", n_ - end,
+                                            rec->num + 1));
+                    reject(rec->num + 1, std::nullopt);
+                    p = n_;
+                    break;
+                }
                 p = end;
                 after_resync = false;
                 continue;
@@ -186,45 +264,55 @@ public:
             // dropped or added inside this tick (its samples are shifted: not usable), or the
             // damage starts after it (the next record is damaged in place: this tick is fine).
             const std::string next =
-                end + 6 <= n_ ? describe(d_ + end, tick_rec(d_ + end, max_), end) : describe(d_ + end, std::nullopt, end);
+                end + 6 <= n_ ? describe(d_ + end, tick_rec(d_ + end, c_.max_count), end) : describe(d_ + end, std::nullopt, end);
             const auto found = resync(p + 6);
             if (!found) {
-                if (may_shift_) {
+                if (c_.may_shift) {
                     reject(rec->num, std::nullopt);
                     damage(end, fmt::format("after tick {}: {}; {}; tick {} is not used (bytes were dropped or added in "
                                             "this section, so its samples may be shifted)",
                                             rec->num, next, nothing_after(end), rec->num));
                 } else {
-                    accept(p, *rec);
+                    take(p, *rec);
                     damage(end, fmt::format("after tick {}: {}; {}", rec->num, next, nothing_after(end)));
                 }
                 break;
             }
-            const std::size_t q = found->first;
-            const Rec& m = found->second;
-            if (m.num >= rec->num + 2 && q >= end + 6 && !may_shift_) {
-                accept(p, *rec);
-                damage(end, fmt::format("after tick {}: {}; resumed at tick {} at offset 0x{:X} ({} bytes skipped)",
-                                        rec->num, next, m.num, base_ + q, q - end));
+            const std::size_t q = found->q;
+            if (!c_.may_shift && in_place(end, q, *rec, found->num)) {
+                take(p, *rec);
+                damage(end, fmt::format("after tick {}: {}; resumed at {} at offset 0x{:X} ({} bytes skipped)", rec->num,
+                                        next, found->what(), c_.base + q, q - end));
             } else {
-                reject(rec->num, m.num);
+                reject(rec->num, found->num);
+                const std::uint32_t m = found->num;
                 damage(end, fmt::format("tick {} at offset 0x{:X}: the record after its {} samples is {}: {}, so its "
-                                        "samples are not used; resumed at tick {} at offset 0x{:X}",
-                                        rec->num, base_ + p, rec->count, next,
-                                        m.num == rec->num + 1 ? (q < end ? "bytes were dropped inside the tick"
-                                                                         : "bytes were added inside the tick")
-                                                              : "bytes were dropped or added in this section and the "
-                                                                "tick's end cannot be shown intact",
-                                        m.num, base_ + q));
+                                        "samples are not used; resumed at {} at offset 0x{:X}",
+                                        rec->num, c_.base + p, rec->count, next,
+                                        m == rec->num + 1 ? (q < end ? "bytes were dropped inside the tick"
+                                                                     : "bytes were added inside the tick")
+                                                          : "bytes were dropped or added in this section and the "
+                                                            "tick's end cannot be shown intact",
+                                        found->what(), c_.base + q));
             }
             p = q;
             after_resync = true;
         }
-        out_.bytes = flash_ ? std::min(p, n_) : n_;
+        out_.bytes = c_.flash ? std::min(p, n_) : n_;
         return {damaged_before_first_, rejected_};
     }
 
 private:
+    // A record found by a search: a tick record, or a gap record (then `num` is the tick after it).
+    struct Found {
+        std::size_t q = 0;
+        std::uint32_t num = 0;
+        bool gap = false;
+        std::string what() const { return gap ? fmt::format("a gap record before tick {}", num) : fmt::format("tick {}", num); }
+    };
+
+    bool page_boundary(std::size_t q) const { return (c_.flash_addr + q) % kFlashPage == 0; }
+
     // A tick whose record was read but whose samples are not used is listed as lost, if its
     // number fits between its neighbours (a record read out of step may hold any number).
     void reject(std::uint32_t num, std::optional<std::uint32_t> next_good) {
@@ -233,11 +321,22 @@ private:
         if (fits) rejected_.push_back(num);
     }
 
-    void accept(std::size_t p, const Rec& r) {
+    // A confirmed tick: used, unless its last page(s) were never programmed (torn_tail).
+    void take(std::size_t p, const Rec& r) {
+        const std::size_t end = p + 6 * (1 + static_cast<std::size_t>(r.count));
+        if (const auto b = torn_tail(p, r)) {
+            damage(*b, fmt::format("tick {}: its samples are erased (FF) from the page boundary at offset 0x{:X} to their "
+                                   "end ({} bytes): the programming of the tick was cut (a power loss), tick not used",
+                                   r.num, c_.base + *b, end - *b));
+            reject(r.num, std::nullopt);
+            last_num_ = r.num;  // its record stands: the next tick follows it
+            last_end_ = end;
+            return;
+        }
         TickData t;
         t.tick = r.num;
         t.overflow = r.overflow;
-        t.offset = base_ + p;
+        t.offset = c_.base + p;
         t.samples.reserve(r.count);
         for (unsigned k = 0; k < r.count; ++k) {
             const std::uint8_t* s = d_ + p + 6 * (1 + k);
@@ -245,37 +344,149 @@ private:
         }
         out_.ticks.push_back(std::move(t));
         last_num_ = r.num;
-        last_end_ = p + 6 * (1 + static_cast<std::size_t>(r.count));
+        last_end_ = end;
+    }
+
+    void accept_gap(std::size_t p, std::uint32_t length) {
+        GapData g;
+        g.offset = c_.base + p;
+        const auto nx = p + 12 <= n_ ? tick_rec(d_ + p + 6, c_.max_count) : std::nullopt;
+        g.before_tick = nx ? nx->num : static_cast<std::uint32_t>(last_num_ + 1);
+        if (length != kGapUnknown) g.length_counts = length;
+        out_.gaps.push_back(g);
     }
 
     void damage(std::size_t p, std::string what) {
         if (out_.ticks.empty()) damaged_before_first_ = true;
-        dmg_.push_back({base_ + p, name_, std::move(what)});
+        dmg_.push_back({c_.base + p, c_.name, std::move(what)});
+    }
+
+    // Does what stands at tick position `at` confirm the step from a record numbered `prev` (-1:
+    // none yet)? The exact data end (if trusted); in the flash a region's last bytes; in a cut
+    // capture the first bytes of the next tick record; an erased record; a gap record that is
+    // itself followed by what may follow `prev`; the tick record numbered prev + 1; in the flash
+    // (damage in place) a higher number confirmed in turn (ticks that never reached this region).
+    bool next_ok(std::size_t at, long long prev, int depth) const {
+        if (at == n_) return c_.end_trusted;
+        if (at + 6 > n_) return c_.flash || (c_.cut && partial_record(at, prev));
+        const std::uint8_t* r = d_ + at;
+        if (erased6(r)) return true;
+        if (gap_rec(r)) return depth > 0 && next_ok(at + 6, prev, depth - 1);
+        const auto t = tick_rec(r, c_.max_count);
+        if (!t) return false;
+        if (prev < 0 || t->num == ((static_cast<std::uint32_t>(prev) + 1) & kTickMask)) return true;
+        if (c_.may_shift || t->num <= prev || t->num - prev > kMaxExtraTickJump) return false;
+        const std::size_t e = at + 6 * (1 + static_cast<std::size_t>(t->count));
+        return depth > 0 && e <= n_ && next_ok(e, t->num, depth - 1);
     }
 
     // The tick at q is followed by what the format says comes next.
     bool confirmed(std::size_t q, const Rec& r) const {
         const std::size_t end = q + 6 * (1 + static_cast<std::size_t>(r.count));
-        if (end > n_) return false;
-        if (end == n_) return end_trusted_;
-        if (end + 6 > n_) return flash_;  // flash: the region end; UART: stray bytes
-        if (flash_ && erased6(d_ + end)) return true;
-        const auto nx = tick_rec(d_ + end, max_);
-        return nx && nx->num == ((r.num + 1) & kTickMask);
+        return end <= n_ && next_ok(end, r.num, 2);
     }
 
-    bool plausible(std::size_t q, const Rec& r) const {
-        if (last_num_ >= 0 && r.num <= static_cast<std::uint32_t>(last_num_)) return false;
-        const long long skipped_ticks = static_cast<long long>(r.num) - (last_num_ + 1);
-        return skipped_ticks <= static_cast<long long>((q - last_end_) / 6) + 1 + kMaxExtraTickJump;
+    // The 1..5 bytes at `at` (the data end) are the start of the record that may follow `prev`:
+    // a tick record numbered prev + 1 (as far as its bytes go), or a gap record.
+    bool partial_record(std::size_t at, long long prev) const {
+        const std::size_t k = n_ - at;
+        if (d_[at] == 0xA6) return true;
+        if (prev < 0) return d_[at] == 0xA5;
+        const std::uint32_t want = (static_cast<std::uint32_t>(prev) + 1) & kTickMask;
+        const std::uint8_t e[4] = {0xA5, static_cast<std::uint8_t>(want >> 16), static_cast<std::uint8_t>(want >> 8),
+                                   static_cast<std::uint8_t>(want)};
+        for (std::size_t i = 0; i < k && i < 4; ++i)
+            if (d_[at + i] != e[i]) return false;
+        return true;
     }
 
-    std::optional<std::pair<std::size_t, Rec>> resync(std::size_t from) const {
-        for (std::size_t q = from; q + 6 <= n_; ++q) {
-            if (d_[q] != 0xA5) continue;
-            const auto r = tick_rec(d_ + q, max_);
-            if (r && plausible(q, *r) && confirmed(q, *r)) return std::make_pair(q, *r);
+    // The record at `at` is tick `want`'s record damaged in place: its first four bytes (magic
+    // and number) within two flipped bits of A5 and the number, or a prefix of them followed by
+    // erased bytes (a program cut by a power loss). Only the bytes before `limit` count (where the
+    // log resumed: the firmware may have written there after a restart).
+    bool resembles(std::size_t at, std::uint32_t want, std::size_t limit) const {
+        const std::uint8_t e[4] = {0xA5, static_cast<std::uint8_t>(want >> 16), static_cast<std::uint8_t>(want >> 8),
+                                   static_cast<std::uint8_t>(want)};
+        const std::size_t avail = std::min<std::size_t>({6, n_ - at, limit - at});
+        int bits = 0;
+        for (std::size_t i = 0; i < 4 && i < avail; ++i) bits += __builtin_popcount(static_cast<unsigned>(d_[at + i] ^ e[i]));
+        if (bits <= 2) return true;
+        std::size_t k = 0;
+        while (k < 4 && k < avail && d_[at + k] == e[k]) ++k;
+        if (k == 0) return false;
+        for (std::size_t i = k; i < avail; ++i)
+            if (d_[at + i] != 0xFF) return false;
+        return true;
+    }
+
+    // Tick r (ending at `end`, not confirmed) is intact when the damage after it is in place:
+    // the record at `end` is the next tick's record damaged where it stands, and the search
+    // resumed at a place the damage explains: a whole number of records later (more records
+    // damaged in place), or a page boundary (the firmware resumed there after a power loss); or
+    // the next tick follows one record later (the record between was a gap record).
+    bool in_place(std::size_t end, std::size_t q, const Rec& r, std::uint32_t found_num) const {
+        if (q < end) return false;
+        if (q == end) return true;  // nothing skipped
+        if (q == end + 6 && found_num == r.num + 1) return true;
+        if (!resembles(end, r.num + 1, q)) return false;
+        if (q >= end + 6 && (q - end) % 6 == 0 && found_num >= r.num + 2) return true;
+        return page_boundary(q) && found_num >= r.num + 1;
+    }
+
+    // The samples of tick r at p end in erased bytes from a page boundary on: the tick's last
+    // page program never happened (power lost between two programs of one tick). Returns that
+    // boundary. The accelerometer's LSB bytes have bits 1..0 clear, so an erased last byte is
+    // never data; a gyro sample may hold FF bytes, so there at least a whole erased record is
+    // required, or fewer bytes when no tick record follows (a restart's gap record, erased
+    // flash or the data end: the firmware stopped or restarted here).
+    std::optional<std::size_t> torn_tail(std::size_t p, const Rec& r) const {
+        const std::size_t first = p + 6, end = p + 6 * (1 + static_cast<std::size_t>(r.count));
+        if (end == first) return std::nullopt;
+        std::size_t b = end;
+        while (b > first && d_[b - 1] == 0xFF) --b;
+        if (b == end) return std::nullopt;
+        while (b < end && !page_boundary(b)) ++b;
+        if (b >= end) return std::nullopt;
+        if (c_.accel || end - b >= 6) return b;
+        const bool tick_follows = end + 6 <= n_ && tick_rec(d_ + end, c_.max_count);
+        const auto g = end + 6 <= n_ ? gap_rec(d_ + end) : std::nullopt;
+        const bool unknown_gap = g && *g == kGapUnknown;
+        return !tick_follows && (unknown_gap || !g) ? std::optional<std::size_t>(b) : std::nullopt;
+    }
+
+    bool plausible(std::size_t q, std::uint32_t num) const {
+        if (last_num_ >= 0 && num <= static_cast<std::uint32_t>(last_num_)) return false;
+        const long long skipped_ticks = static_cast<long long>(num) - (last_num_ + 1);
+        return skipped_ticks <= static_cast<long long>((q - std::min(q, last_end_)) / 6) + 1 + kMaxExtraTickJump;
+    }
+
+    // A tick or gap record at q that may continue the log: valid, a plausible number, confirmed.
+    std::optional<Found> candidate(std::size_t q) const {
+        if (q + 6 > n_) return std::nullopt;
+        const std::uint8_t* r = d_ + q;
+        if (r[0] == 0xA5) {
+            const auto t = tick_rec(r, c_.max_count);
+            if (t && plausible(q, t->num) && confirmed(q, *t)) return Found{q, t->num, false};
+        } else if (r[0] == 0xA6 && gap_rec(r)) {
+            const auto t = q + 12 <= n_ ? tick_rec(d_ + q + 6, c_.max_count) : std::nullopt;
+            if (t && plausible(q + 6, t->num) && confirmed(q + 6, *t)) return Found{q, t->num, true};
         }
+        return std::nullopt;
+    }
+
+    // Byte by byte from `from` (damage: bytes may be shifted).
+    std::optional<Found> resync(std::size_t from) const {
+        for (std::size_t q = from; q + 6 <= n_; ++q)
+            if (const auto f = candidate(q)) return f;
+        return std::nullopt;
+    }
+
+    // At the page boundaries after an erased record at p (the firmware resumes only there).
+    std::optional<Found> resume_at_page(std::size_t p) const {
+        std::size_t q = p + 1;
+        while (q < n_ && !page_boundary(q)) ++q;
+        for (; q + 6 <= n_; q += kFlashPage)
+            if (const auto f = candidate(q)) return f;
         return std::nullopt;
     }
 
@@ -284,9 +495,10 @@ private:
         const std::string bytes = hex6(r, avail);
         if (avail < 6) return fmt::format("the data ends ({} bytes left)", avail);
         if (erased6(r)) return fmt::format("erased bytes ({}) where a tick record was expected", bytes);
+        if (r[0] == 0xA6 && sum6(r) == 0) return fmt::format("a gap record ({}) not followed by a tick record", bytes);
         if (r[0] != 0xA5) return fmt::format("not a tick record ({}: byte 0 is not A5)", bytes);
         if (sum6(r) != 0) return fmt::format("tick record checksum fails ({}: the bytes sum to 0x{:02X}, not 0)", bytes, sum6(r));
-        if (!rec) return fmt::format("tick record count {} is over the {} maximum of {} ({})", r[4] & 0x7F, name_, max_, bytes);
+        if (!rec) return fmt::format("tick record count {} is over the {} maximum of {} ({})", r[4] & 0x7F, c_.name, c_.max_count, bytes);
         if (last_num_ >= 0 && rec->num <= static_cast<std::uint32_t>(last_num_))
             return fmt::format("tick record number {} does not follow tick {} ({})", rec->num, last_num_, bytes);
         return fmt::format("tick record {} where tick {} was expected ({})", rec->num, last_num_ + 1, bytes);
@@ -295,18 +507,13 @@ private:
     std::string nothing_after(std::size_t p) const {
         bool all_erased = true;  // after the broken record itself
         for (std::size_t i = p + 6; i < n_ && all_erased; ++i) all_erased = d_[i] == 0xFF;
-        if (flash_ && all_erased) return "the rest of the region is erased (a tick cut short, e.g. by a power loss)";
+        if (c_.flash && all_erased) return "the rest of the region is erased (a tick cut short, e.g. by a power loss)";
         return fmt::format("no valid tick record in the remaining {} bytes", n_ - p);
     }
 
     const std::uint8_t* d_;
     std::size_t n_;
-    std::uint64_t base_;
-    const char* name_;
-    bool flash_;
-    bool may_shift_;
-    bool end_trusted_;
-    unsigned max_;
+    Config c_;
     SensorLog& out_;
     std::vector<Damage>& dmg_;
     long long last_num_ = -1;  // the last accepted tick number
@@ -315,7 +522,8 @@ private:
     std::vector<std::uint32_t> rejected_;
 };
 
-// Tick ranges, lost ticks and overflow lists once both sensors are parsed.
+// Tick ranges, lost ticks and overflow lists once both sensors are parsed; the gaps of both
+// regions merged, the segments between unknown gaps, the warnings, the CRC state.
 // A tick whose record was read but whose samples were not usable counts in the range (so it is
 // listed as lost); a region whose start is damaged is taken to start at tick 0.
 void finish(DecodedLog& log, const RegionParser::Result& gr, const RegionParser::Result& ar) {
@@ -334,23 +542,70 @@ void finish(DecodedLog& log, const RegionParser::Result& gr, const RegionParser:
     };
     range(log.gyro, gr);
     range(log.accel, ar);
-    if (hi < 0) return;  // nothing decoded
-    log.first_tick = static_cast<std::uint32_t>(lo);
-    log.last_tick = static_cast<std::uint32_t>(hi);
-    for (SensorLog* s : {&log.gyro, &log.accel}) {
-        std::size_t i = 0;
-        s->lost_ticks.clear();
-        s->overflow_ticks.clear();
-        for (long long k = lo; k <= hi; ++k) {
-            while (i < s->ticks.size() && s->ticks[i].tick < k) ++i;
-            if (i < s->ticks.size() && s->ticks[i].tick == k) {
-                if (s->ticks[i].overflow) s->overflow_ticks.push_back(static_cast<std::uint32_t>(k));
-            } else {
-                s->lost_ticks.push_back(static_cast<std::uint32_t>(k));
+    // The gaps: a gap record stands in both regions; one damaged in one region is still known
+    // from the other. Unknown dominates; of two known lengths the longer.
+    std::map<std::uint32_t, GapData> gaps;
+    for (const SensorLog* s : {&log.gyro, &log.accel})
+        for (const auto& g : s->gaps) {
+            auto it = gaps.find(g.before_tick);
+            if (it == gaps.end()) {
+                gaps.emplace(g.before_tick, g);
+            } else if (it->second.length_counts) {
+                if (!g.length_counts) it->second.length_counts.reset();
+                else it->second.length_counts = std::max(*it->second.length_counts, *g.length_counts);
             }
         }
+    log.gaps.clear();
+    for (const auto& kv : gaps) log.gaps.push_back(kv.second);
+    if (hi >= 0) {
+        log.first_tick = static_cast<std::uint32_t>(lo);
+        log.last_tick = static_cast<std::uint32_t>(hi);
+        for (SensorLog* s : {&log.gyro, &log.accel}) {
+            std::size_t i = 0;
+            s->lost_ticks.clear();
+            s->overflow_ticks.clear();
+            for (long long k = lo; k <= hi; ++k) {
+                while (i < s->ticks.size() && s->ticks[i].tick < k) ++i;
+                if (i < s->ticks.size() && s->ticks[i].tick == k) {
+                    if (s->ticks[i].overflow) s->overflow_ticks.push_back(static_cast<std::uint32_t>(k));
+                } else {
+                    s->lost_ticks.push_back(static_cast<std::uint32_t>(k));
+                }
+            }
+        }
+        // Segments: split before every unknown gap inside the range.
+        LogSegment seg{log.first_tick, log.last_tick, false};
+        for (const auto& g : log.gaps) {
+            if (g.length_counts || g.before_tick <= seg.first_tick || g.before_tick > log.last_tick) continue;
+            seg.last_tick = g.before_tick - 1;
+            log.segments.push_back(seg);
+            seg = LogSegment{g.before_tick, log.last_tick, true};
+        }
+        log.segments.push_back(seg);
+        for (const auto& g : log.gaps)
+            if (!g.length_counts)
+                log.warnings.push_back(fmt::format(
+                    "the device restarted before tick {} (gap record at offset 0x{:X}): the time between tick {} and "
+                    "tick {} is unknown; the ticks from {} on are timed as if the gap were zero (a lower bound)",
+                    g.before_tick, g.offset, static_cast<long long>(g.before_tick) - 1, g.before_tick, g.before_tick));
     }
-    log.crc_ok = !(log.gyro.crc_ok && !*log.gyro.crc_ok) && !(log.accel.crc_ok && !*log.accel.crc_ok);
+    for (const SensorLog* s : {&log.accel, &log.gyro})
+        if (s->present && !s->ticks.empty() && s->sample_count() == 0)
+            log.warnings.push_back(fmt::format(
+                "{}: {} ticks but no samples: the sensor gave no data (not answering, not connected or not started); "
+                "its rate is not measured and its imu.csv columns are nan",
+                s == &log.accel ? "accel" : "gyro", s->ticks.size()));
+    if (log.format == LogFormat::uart) {
+        const auto st = [](const SensorLog& s) {
+            return !s.crc_ok ? CrcState::not_received : *s.crc_ok ? CrcState::ok : CrcState::mismatch;
+        };
+        const CrcState g = st(log.gyro), a = st(log.accel);
+        log.crc = g == CrcState::mismatch || a == CrcState::mismatch ? CrcState::mismatch
+                  : g == CrcState::ok && a == CrcState::ok           ? CrcState::ok
+                                                                     : CrcState::not_received;
+    } else {
+        log.crc = CrcState::none;
+    }
 }
 
 // ---- UART -------------------------------------------------------------------------------
@@ -392,6 +647,7 @@ struct SectionSpan {
     std::uint32_t declared = 0;
     std::optional<bool> crc_ok;
     bool end_trusted = true;  // the end was found (marker, END, cut), not assumed from the length
+    bool cut = false;         // the data stop where the capture was cut (the capture ends, ABORT)
 };
 
 struct TransferParse {
@@ -448,91 +704,100 @@ std::size_t damaged_marker(const std::vector<std::uint8_t>& s, std::size_t want,
     return best;
 }
 
+// The two sections of a transfer differ only in their header letter and what follows their CRC.
+struct SectionSpec {
+    const char* name;        // "gyro", "accel": the damage's region
+    const char* long_name;   // "gyro", "accelerometer": for messages
+    const char* after;       // what follows the CRC, as matched: "ACCEL\nA" (with the next header), "END\r\n"
+    std::size_t after_len;   // bytes of it before what comes next: 6, 5
+    const char* after_text;  // for messages
+    bool damaged_marker;     // a damaged "ACCEL\n" marker may be found by the header after it
+};
+const SectionSpec kGyroSection{"gyro", "gyro", "ACCEL\nA", 6, "\"ACCEL\\n\" marker", true};
+const SectionSpec kAccelSection{"accel", "accelerometer", "END\r\n", 5, "\"END\\r\\n\"", false};
+
+// One section from its header at `hdr` (the letter; the caller has checked it and that the
+// header is within `limit`). Returns where what follows it starts (the next header, or the byte
+// after END), or npos when the transfer ends within or right after this section.
+std::size_t parse_section(const std::vector<std::uint8_t>& s, std::size_t hdr, std::size_t limit, bool aborted,
+                          const SectionSpec& spec, SectionSpan& sec, TransferParse& t) {
+    auto& dmg = t.damage;
+    sec.present = true;
+    sec.declared = be32(s, hdr + 1);
+    sec.begin = hdr + 5;
+    const std::size_t d = sec.begin;
+    const std::size_t want = d + static_cast<std::size_t>(sec.declared) + 2;
+    const std::size_t after_n = std::strlen(spec.after);
+    std::size_t m = match_at(s, want, spec.after) && want + after_n <= limit ? want : npos;
+    if (m == npos) m = find_nearest(s, spec.after, d + 2, limit, want);
+    std::size_t next = m == npos ? npos : m + spec.after_len;
+    if (m == npos && spec.damaged_marker) {
+        next = damaged_marker(s, want, d + 2, limit, dmg);
+        // The marker itself is damaged, not the data before it (else it would be found whole,
+        // shifted): the section ends where its header says, if that fits.
+        if (next != npos) m = want <= next ? want : std::max(next - 6, d + 2);
+    }
+    if (m == npos) {
+        // Nothing after this section: the transfer was cut within (or right after) it.
+        const std::size_t full = d + sec.declared;
+        sec.end = std::min(full, limit);
+        if (full + 2 <= limit) {
+            check_section(s, sec, full, spec.name, dmg);
+            sec.end_trusted = sec.crc_ok == true;
+            dmg.push_back({full + 2, "transfer", fmt::format("no {} after the {} section", spec.after_text, spec.long_name)});
+        } else {
+            t.info.aborted = aborted;
+            const char* why = aborted ? "transfer aborted (ABORT)" : "capture ends";
+            if (limit < full)
+                dmg.push_back({sec.end, spec.name,
+                               fmt::format("{} after {} of {} {} bytes", why, sec.end - d, sec.declared, spec.name)});
+            else
+                dmg.push_back({sec.end, spec.name,
+                               fmt::format("{} after all {} {} bytes, within the section's CRC (not received)", why,
+                                           sec.declared, spec.name)});
+            // The bytes stop where the capture was cut, or all the header's bytes arrived and
+            // the cut came after them: either way the data end is known.
+            sec.end_trusted = true;
+            sec.cut = limit < full;
+        }
+        return npos;
+    }
+    const bool marker_damaged = !(m + after_n <= s.size() && match_at(s, m, spec.after));
+    sec.end = m - 2;
+    check_section(s, sec, m - 2, spec.name, dmg);
+    if (marker_damaged) sec.end_trusted = sec.crc_ok == true;  // the end was inferred
+    return next;
+}
+
 TransferParse parse_transfer(const std::vector<std::uint8_t>& s, std::size_t log1) {
     TransferParse t;
     t.info.offset = log1;
     auto& dmg = t.damage;
     const std::size_t abort_at = find_lit(s, "\r\nABORT\r\n", log1 + 4);
     const std::size_t limit = std::min(s.size(), abort_at);
-    const auto cut = [&](std::size_t at, const char* name, std::size_t got, std::size_t want) {
-        t.info.aborted = abort_at != npos;
-        dmg.push_back({at, name,
-                       fmt::format("{} after {} of {} {} bytes", abort_at != npos ? "transfer aborted (ABORT)" : "capture ends",
-                                   got, want, name)});
-    };
-    std::size_t p = log1 + 4;
+    const bool aborted = abort_at != npos;
+    const std::size_t p = log1 + 4;
     if (p + 5 > limit || s[p] != 'G') {
         dmg.push_back({p, "transfer", "no 'G' gyro section header after \"LOG1\""});
         t.end = p;
         return t;
     }
-    t.gyro.present = true;
-    t.gyro.declared = be32(s, p + 1);
-    t.gyro.begin = p + 5;
-    const std::size_t gd = t.gyro.begin;
-    const std::size_t want_marker = gd + static_cast<std::size_t>(t.gyro.declared) + 2;
-    std::size_t m = match_at(s, want_marker, "ACCEL\nA") && want_marker + 7 <= limit ? want_marker : npos;
-    if (m == npos) m = find_nearest(s, "ACCEL\nA", gd + 2, limit, want_marker);
-    std::size_t a = m == npos ? npos : m + 6;  // the accelerometer section header
-    if (m == npos) {
-        a = damaged_marker(s, want_marker, gd + 2, limit, dmg);
-        // The marker itself is damaged, not the gyro data before it (else it would be found
-        // whole, shifted): the gyro section ends where its header says, if that fits.
-        if (a != npos) m = want_marker <= a ? want_marker : std::max(a - 6, gd + 2);
-    }
-    const bool marker_damaged = m != npos && !(m + 7 <= s.size() && match_at(s, m, "ACCEL\nA"));
-    if (m == npos) {
-        // No accelerometer section: the transfer was cut within (or right after) the gyro data.
-        const std::size_t full = gd + t.gyro.declared;
-        t.gyro.end = std::min(full, limit);
-        if (full + 2 <= limit) {
-            check_section(s, t.gyro, full, "gyro", dmg);
-            t.gyro.end_trusted = t.gyro.crc_ok == true;
-            dmg.push_back({full + 2, "transfer", "no \"ACCEL\\n\" marker after the gyro section"});
-        } else {
-            cut(t.gyro.end, "gyro", t.gyro.end - gd, t.gyro.declared);
-            t.gyro.end_trusted = limit < full;  // cut where the bytes stop; else the length was assumed
-        }
+    const std::size_t a = parse_section(s, p, limit, aborted, kGyroSection, t.gyro, t);
+    if (a == npos) {
         dmg.push_back({t.gyro.end, "accel", "no accelerometer section in the transfer"});
         t.end = limit;
         return t;
     }
-    t.gyro.end = m - 2;
-    check_section(s, t.gyro, m - 2, "gyro", dmg);
-    if (marker_damaged) t.gyro.end_trusted = t.gyro.crc_ok == true;  // the end was inferred
-
     if (a + 5 > limit) {
-        t.info.aborted = abort_at != npos;
+        t.info.aborted = aborted;
         dmg.push_back({a, "accel", fmt::format("the accelerometer section header is cut ({})",
-                                               abort_at != npos ? "transfer aborted (ABORT)" : "capture ends")});
+                                               aborted ? "transfer aborted (ABORT)" : "capture ends")});
         t.end = limit;
         return t;
     }
-    t.accel.present = true;
-    t.accel.declared = be32(s, a + 1);
-    t.accel.begin = a + 5;
-    const std::size_t ad = t.accel.begin;
-    const std::size_t want_end = ad + static_cast<std::size_t>(t.accel.declared) + 2;
-    std::size_t e = match_at(s, want_end, "END\r\n") && want_end + 5 <= limit ? want_end : npos;
-    if (e == npos) e = find_nearest(s, "END\r\n", ad + 2, limit, want_end);
-    if (e == npos) {
-        const std::size_t full = ad + t.accel.declared;
-        t.accel.end = std::min(full, limit);
-        if (full + 2 <= limit) {
-            check_section(s, t.accel, full, "accel", dmg);
-            t.accel.end_trusted = t.accel.crc_ok == true;
-            dmg.push_back({full + 2, "transfer", "no \"END\\r\\n\" after the accelerometer section"});
-        } else {
-            cut(t.accel.end, "accel", t.accel.end - ad, t.accel.declared);
-            t.accel.end_trusted = limit < full;
-        }
-        t.end = limit;
-        return t;
-    }
-    t.accel.end = e - 2;
-    check_section(s, t.accel, e - 2, "accel", dmg);
-    t.end = e + 5;
-    t.info.complete = dmg.empty();
+    const std::size_t e = parse_section(s, a, limit, aborted, kAccelSection, t.accel, t);
+    t.end = e == npos ? limit : e;
+    t.info.complete = e != npos && dmg.empty();
     return t;
 }
 
@@ -553,7 +818,8 @@ void write_ticks_csv(const std::string& path, const DecodedLog& log) {
         const TickData* g = ig < G.size() && G[ig].tick == k ? &G[ig] : nullptr;
         const auto n = [](const TickData* t) { return t ? fmt::format("{}", t->samples.size()) : std::string("nan"); };
         const auto o = [](const TickData* t) { return t ? std::string(t->overflow ? "1" : "0") : std::string("nan"); };
-        f << fmt::format("{},{:.6f},{},{},{},{}\n", k, tick_time_s(k), n(a), n(g), o(a), o(g));
+        f << fmt::format("{},{:.6f},{},{},{},{}\n", k, log.tick_time_s(static_cast<std::uint32_t>(k)), n(a), n(g), o(a),
+                         o(g));
     }
     if (!f) throw DecodeError(fmt::format("{}: write failed", path));
 }
@@ -584,8 +850,11 @@ nlohmann::ordered_json decode_report(const DecodedLog& log) {
         o["lost_ticks"] = s.lost_ticks;
         o["overflow_ticks"] = s.overflow_ticks;
         o["bytes"] = s.bytes;
-        if (s.declared_len) o["declared_bytes"] = *s.declared_len;
-        if (s.crc_ok) o["crc_ok"] = *s.crc_ok;
+        if (log.format == LogFormat::uart) {
+            if (s.declared_len) o["declared_bytes"] = *s.declared_len;
+            o["crc"] = !s.crc_ok ? "not received" : *s.crc_ok ? "ok" : "mismatch";
+            o["crc_ok"] = s.crc_ok ? nlohmann::ordered_json(*s.crc_ok) : nlohmann::ordered_json(nullptr);
+        }
         return o;
     };
     j["accel"] = sensor(log.accel);
@@ -593,16 +862,36 @@ nlohmann::ordered_json decode_report(const DecodedLog& log) {
     nlohmann::ordered_json d = nlohmann::ordered_json::array();
     for (const auto& x : log.damaged) d.push_back({{"offset", x.offset}, {"region", x.region}, {"what", x.what}});
     j["damaged"] = d;
+    j["warnings"] = log.warnings;
+    nlohmann::ordered_json gaps = nlohmann::ordered_json::array();
+    for (const auto& g : log.gaps)
+        gaps.push_back({{"before_tick", g.before_tick},
+                        {"length_s", g.length_counts ? nlohmann::ordered_json(g.length_s()) : nlohmann::ordered_json(nullptr)},
+                        {"t_s", log.tick_time_s(g.before_tick)},
+                        {"offset", g.offset}});
+    j["gaps"] = gaps;
+    nlohmann::ordered_json segs = nlohmann::ordered_json::array();
+    for (const auto& s : log.segments)
+        segs.push_back({{"first_tick", s.first_tick},
+                        {"last_tick", s.last_tick},
+                        {"t_first_s", log.tick_time_s(s.first_tick)},
+                        {"after_unknown_gap", s.after_unknown_gap}});
+    j["segments"] = segs;
     if (log.format == LogFormat::uart) {
         j["transfer_offset"] = log.transfer_offset;
+        j["transfer"] = log.transfer_index + 1;
         nlohmann::ordered_json t = nlohmann::ordered_json::array();
-        for (const auto& x : log.transfers)
-            t.push_back({{"offset", x.offset}, {"complete", x.complete}, {"aborted", x.aborted}});
+        for (std::size_t i = 0; i < log.transfers.size(); ++i) {
+            const auto& x = log.transfers[i];
+            t.push_back({{"number", i + 1}, {"offset", x.offset}, {"complete", x.complete}, {"aborted", x.aborted}});
+        }
         j["transfers"] = t;
-        j["crc_ok"] = log.crc_ok;
-    } else {
-        j["crc_ok"] = nullptr;  // a flash image has no CRC
     }
+    j["crc"] = crc_state_name(log.crc);
+    // true: every CRC received and good; false: one failed; null: none to check (flash) or not received.
+    j["crc_ok"] = log.crc == CrcState::ok         ? nlohmann::ordered_json(true)
+                  : log.crc == CrcState::mismatch ? nlohmann::ordered_json(false)
+                                                  : nlohmann::ordered_json(nullptr);
     j["clean"] = log.clean();
     return j;
 }
@@ -638,21 +927,29 @@ DecodedLog decode_flash(const std::vector<std::uint8_t>& image) {
         log.damaged.push_back({image.size(), "flash",
                                fmt::format("the image is {} bytes; an SST25VF064C image is {} (decoded as far as it goes)",
                                            image.size(), kFlashSize)});
-    const auto region = [&](SensorLog& s, std::uint32_t start, std::uint32_t end, const char* name, unsigned max) {
+    const auto region = [&](SensorLog& s, std::uint32_t start, std::uint32_t end, const char* name, bool accel) {
         if (image.size() <= start) return RegionParser::Result{};
         s.present = true;
         const std::size_t n = std::min<std::size_t>(image.size(), end) - start;
         s.bytes = n;
-        RegionParser rp(image.data() + start, n, start, name, true, false, true, max, s, log.damaged);
+        RegionParser::Config c;
+        c.base = start;
+        c.flash_addr = start;
+        c.name = name;
+        c.accel = accel;
+        // An image of the wrong size has lost or gained bytes somewhere: damage may not be in place.
+        c.may_shift = image.size() != kFlashSize;
+        c.max_count = accel ? kMaxAccelPerTick : kMaxGyroPerTick;
+        RegionParser rp(image.data() + start, n, c, s, log.damaged);
         return rp.run();
     };
-    const auto gd = region(log.gyro, kGyroStart, kGyroEnd, "gyro", kMaxGyroPerTick);
-    const auto ad = region(log.accel, kAccelStart, kAccelEnd, "accel", kMaxAccelPerTick);
+    const auto gd = region(log.gyro, kGyroStart, kGyroEnd, "gyro", false);
+    const auto ad = region(log.accel, kAccelStart, kAccelEnd, "accel", true);
     finish(log, gd, ad);
     return log;
 }
 
-DecodedLog decode_uart(const std::vector<std::uint8_t>& bytes) {
+DecodedLog decode_uart(const std::vector<std::uint8_t>& bytes, const UartOptions& opt) {
     std::vector<TransferParse> all;
     for (std::size_t p = find_lit(bytes, "LOG1", 0); p != npos;) {
         all.push_back(parse_transfer(bytes, p));
@@ -664,31 +961,55 @@ DecodedLog decode_uart(const std::vector<std::uint8_t>& bytes) {
                                       "flash.bin)",
                                       bytes.size(), printable_start(bytes)));
     std::size_t pick = all.size() - 1;
-    for (std::size_t i = all.size(); i-- > 0;)
-        if (all[i].info.complete) {
-            pick = i;
-            break;
-        }
+    if (opt.pick == UartOptions::Pick::index) {
+        if (opt.index >= all.size())
+            throw DecodeError(fmt::format("transfer {} asked for, but the capture holds {} transfer{} (1..{})", opt.index + 1,
+                                          all.size(), all.size() == 1 ? "" : "s", all.size()));
+        pick = opt.index;
+    } else if (opt.pick == UartOptions::Pick::last_complete) {
+        for (std::size_t i = all.size(); i-- > 0;)
+            if (all[i].info.complete) {
+                pick = i;
+                break;
+            }
+    }
     TransferParse& t = all[pick];
     DecodedLog log;
     log.format = LogFormat::uart;
     for (const auto& x : all) log.transfers.push_back(x.info);
     log.transfer_offset = t.info.offset;
+    log.transfer_index = pick;
     log.damaged = t.damage;
+    if (opt.pick == UartOptions::Pick::last_complete && pick + 1 < all.size()) {
+        const auto& later = all.back().info;
+        log.warnings.push_back(fmt::format(
+            "a later transfer ({} of {}, at offset 0x{:X}) is {} and was not decoded; transfer {} (at offset 0x{:X}, "
+            "complete) was. The later one may hold newer data: decode it with --transfer {} (or --transfer last)",
+            all.size(), all.size(), later.offset, later.aborted ? "aborted" : "cut or damaged", pick + 1, t.info.offset,
+            all.size()));
+    }
     RegionParser::Result res[2];
-    const auto section = [&](SensorLog& s, const SectionSpan& sec, const char* name, unsigned max, RegionParser::Result& dfirst) {
+    const auto section = [&](SensorLog& s, const SectionSpan& sec, const char* name, bool accel, RegionParser::Result& r) {
         s.present = sec.present;
         if (!sec.present) return;
         s.declared_len = sec.declared;
         s.crc_ok = sec.crc_ok;
         s.bytes = sec.end - sec.begin;
-        RegionParser rp(bytes.data() + sec.begin, sec.end - sec.begin, sec.begin, name, false,
-                        sec.end - sec.begin != sec.declared || sec.crc_ok != true || !sec.end_trusted, sec.end_trusted, max,
-                        s, log.damaged);
-        dfirst = rp.run();
+        RegionParser::Config c;
+        c.base = sec.begin;
+        c.flash_addr = accel ? kAccelStart : kGyroStart;  // the section holds the region's bytes from its start
+        c.name = name;
+        c.accel = accel;
+        c.flash = false;
+        c.may_shift = sec.end - sec.begin != sec.declared || sec.crc_ok != true || !sec.end_trusted;
+        c.end_trusted = sec.end_trusted;
+        c.cut = sec.cut;
+        c.max_count = accel ? kMaxAccelPerTick : kMaxGyroPerTick;
+        RegionParser rp(bytes.data() + sec.begin, sec.end - sec.begin, c, s, log.damaged);
+        r = rp.run();
     };
-    section(log.gyro, t.gyro, "gyro", kMaxGyroPerTick, res[0]);
-    section(log.accel, t.accel, "accel", kMaxAccelPerTick, res[1]);
+    section(log.gyro, t.gyro, "gyro", false, res[0]);
+    section(log.accel, t.accel, "accel", true, res[1]);
     std::stable_sort(log.damaged.begin(), log.damaged.end(),
                      [](const Damage& a, const Damage& b) { return a.offset < b.offset; });
     finish(log, res[0], res[1]);

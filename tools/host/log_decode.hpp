@@ -7,10 +7,12 @@
 // Parsing is by position, as the format says: a region's first record is a tick record, its
 // count says how many samples follow, the record after them is the next tick record. A tick
 // is accepted only when the record after its samples confirms the step (a valid tick record
-// numbered one higher, an erased record in the flash, or the exact end of the data). After
-// damage the parser searches byte by byte for the next valid tick record (magic A5, checksum,
+// numbered one higher, a gap record, an erased record, or the end of the data). After damage
+// the parser searches byte by byte for the next valid tick (or gap) record (magic, checksum,
 // count within the sensor's maximum, a plausible tick number) confirmed by the record after
-// it, and carries on from there. docs/decode.md has the rules and examples.
+// it, and carries on from there; an erased record at a tick position ends a region only when
+// no valid, confirmed record follows at a later page boundary (the firmware resumes at the next
+// erased page after damage). docs/decode.md has the rules and examples.
 #pragma once
 
 #include <array>
@@ -27,10 +29,15 @@ namespace emu::host {
 // Timer1 on the 32.768 kHz SOSC with PR1 = 3276 (logger.c): a tick every 3277 / 32768 s.
 constexpr double kTickPeriod_s = 3277.0 / 32768.0;  // 0.100006103515625 s
 // The ISR time of tick number k since Timer1 started (the first ISR comes one period after the
-// start): (k + 1) · period. The one place this formula lives (timebase.hpp's convention).
+// start) in a log without gaps: (k + 1) · period. The one place this formula lives
+// (timebase.hpp's convention); DecodedLog::tick_time_s adds the gaps the log records.
 inline double tick_time_s(std::uint32_t tick, double period_s = kTickPeriod_s) {
     return (static_cast<double>(tick) + 1.0) * period_s;
 }
+// Timer1 counts per second (SOSC, 32.768 kHz nominal): the unit of a gap record's length.
+constexpr double kTimer1Hz = 32768.0;
+// A gap record's length field when the gap is not known (a reset or power loss: no clock survived).
+constexpr std::uint32_t kGapUnknown = 0xFFFFFFFF;
 
 // docs/formats.md, "Flash": regions [start, end).
 constexpr std::uint32_t kFlashSize = 0x800000;
@@ -55,6 +62,15 @@ struct TickData {
     std::vector<std::array<std::int16_t, 3>> samples;  // X, Y, Z register words, as read
 };
 
+// A gap record (docs/formats.md): time during which nothing was recorded, before tick
+// `before_tick`. length_counts in Timer1 counts, nullopt when unknown (a reset or power loss).
+struct GapData {
+    std::uint32_t before_tick = 0;
+    std::optional<std::uint32_t> length_counts;
+    std::uint64_t offset = 0;  // of the gap record in the input file
+    double length_s() const { return length_counts ? *length_counts / kTimer1Hz : 0.0; }
+};
+
 // Something wrong in the input, where it is (byte offset in the input file) and what.
 struct Damage {
     std::uint64_t offset = 0;
@@ -68,32 +84,64 @@ struct SensorLog {
     std::vector<TickData> ticks;            // accepted ticks, tick numbers strictly increasing
     std::vector<std::uint32_t> lost_ticks;  // tick numbers in the log's range with no data here
     std::vector<std::uint32_t> overflow_ticks;  // accepted ticks with the overflow bit
+    std::vector<GapData> gaps;              // accepted gap records, in order
     std::uint64_t bytes = 0;                // flash: bytes up to the region's end (or where parsing
                                             // stopped); UART: the section's data bytes received
-    // UART only: the section header's length and whether the CRC matched.
+    // UART only: the section header's length and whether the CRC matched (nullopt: the CRC was
+    // not received, e.g. a capture cut by `s`, an ABORT, or a missing section).
     std::optional<std::uint32_t> declared_len;
     std::optional<bool> crc_ok;
     std::size_t sample_count() const;
 };
 
-// One "LOG1" transfer found in a UART capture (the decoder uses the last complete one).
+// One "LOG1" transfer found in a UART capture (by default the decoder uses the last complete one).
 struct TransferInfo {
     std::uint64_t offset = 0;  // of "LOG1"
     bool complete = false;     // "END\r\n" where expected and both CRCs good
     bool aborted = false;      // "\r\nABORT\r\n" cut it
 };
 
+// The CRC state of a capture (both sections) or of one section.
+//   ok: every CRC received and matching; mismatch: one failed; not_received: none failed but one
+//   (or both) never arrived (a cut capture, ABORT, a missing section); none: a flash image.
+enum class CrcState { ok, mismatch, not_received, none };
+const char* crc_state_name(CrcState c);  // "ok", "mismatch", "not received", "none"
+
+// One run of ticks whose times are known relative to each other: the log is split at every
+// gap of unknown length (a restart). Times in a segment after an unknown gap are placed as if
+// the gap were zero (a lower bound).
+struct LogSegment {
+    std::uint32_t first_tick = 0, last_tick = 0;
+    bool after_unknown_gap = false;  // false for the first segment
+};
+
 struct DecodedLog {
     LogFormat format = LogFormat::flash;
     SensorLog gyro, accel;
-    std::vector<Damage> damaged;         // in the order found
-    std::vector<TransferInfo> transfers; // UART only
-    std::uint64_t transfer_offset = 0;   // UART only: the "LOG1" decoded
-    bool crc_ok = true;                  // every CRC checked matched (a flash image has none)
+    std::vector<Damage> damaged;          // in the order found
+    std::vector<std::string> warnings;    // not damage, but the decode is not clean (docs/decode.md)
+    std::vector<TransferInfo> transfers;  // UART only
+    std::uint64_t transfer_offset = 0;    // UART only: the "LOG1" decoded
+    std::size_t transfer_index = 0;       // UART only: its index in `transfers`
+    CrcState crc = CrcState::none;        // flash: none
     std::uint32_t first_tick = 0, last_tick = 0;  // the range of tick numbers seen (either sensor)
-    std::size_t tick_count() const;      // distinct tick numbers decoded in either sensor
-    // No damage, no lost tick, all CRCs good.
+    // The gaps the log records, merged over both regions (a gap record stands in both), in tick order.
+    std::vector<GapData> gaps;
+    std::vector<LogSegment> segments;     // split at unknown gaps; one when there is none
+    std::size_t tick_count() const;       // distinct tick numbers decoded in either sensor
+    // The ISR time of tick k: (k + 1) · period + the known gaps at or before k (an unknown gap
+    // counts as zero). Time 0 is the first Timer1 start.
+    double tick_time_s(std::uint32_t tick, double period_s = kTickPeriod_s) const;
+    // No damage, no warning, no lost tick, every CRC received and good (UART).
     bool clean() const;
+};
+
+// Which transfer of a UART capture to decode: by default the last complete one (with a
+// warning if a later, cut one exists); `last`: the last one, complete or not; `index`: that one
+// (0-based, as listed in `transfers`).
+struct UartOptions {
+    enum class Pick { last_complete, last, index } pick = Pick::last_complete;
+    std::size_t index = 0;
 };
 
 // The 8 MiB SST25VF064C image. A shorter image decodes as far as it goes (reported as
@@ -104,7 +152,8 @@ DecodedLog decode_flash(const std::vector<std::uint8_t>& image);
 // "FULL\r\n"), then "LOG1" 'G' len data crc "ACCEL\n" 'A' len data crc "END\r\n". Lengths and
 // CRC-16/CCITT-FALSE are checked; dropped or extra bytes, a cut or aborted transfer are
 // reported and what is intact is decoded. Throws DecodeError if there is no "LOG1" at all.
-DecodedLog decode_uart(const std::vector<std::uint8_t>& bytes);
+// Throws DecodeError too if options ask for a transfer that is not there.
+DecodedLog decode_uart(const std::vector<std::uint8_t>& bytes, const UartOptions& options = {});
 
 // flash if the input is exactly 8 MiB, else uart if it holds "LOG1", else flash if it is
 // larger than 4 MiB (a cut image); throws DecodeError otherwise.
@@ -114,14 +163,15 @@ LogFormat detect_format(const std::vector<std::uint8_t>& bytes);
 std::uint16_t crc16_ccitt_false(const std::uint8_t* data, std::size_t n);
 
 // ticks.csv: one row per tick number from first_tick to last_tick: tick, t_s (the ISR time,
-// (tick + 1) · kTickPeriod_s), accel_samples, gyro_samples, accel_overflow, gyro_overflow
+// DecodedLog::tick_time_s), accel_samples, gyro_samples, accel_overflow, gyro_overflow
 // (0/1); a sensor's columns are nan for a tick lost in its region. Throws DecodeError if
 // the file cannot be written.
 void write_ticks_csv(const std::string& path, const DecodedLog& log);
 
 // The decode part of `emu decode --json`: format, ticks, per sensor samples, per_tick
 // {min, mean, max}, lost_ticks, overflow_ticks (and for UART the section length and CRC),
-// damaged [{offset, region, what}], crc_ok, clean. docs/decode.md lists the fields.
+// damaged [{offset, region, what}], warnings, gaps, segments, crc, crc_ok, clean.
+// docs/decode.md lists the fields.
 nlohmann::ordered_json decode_report(const DecodedLog& log);
 
 // "3, 7-12, 40": tick lists for messages.
@@ -137,8 +187,19 @@ struct TickRecordFields {
     bool lost = false;
 };
 std::optional<TickRecordFields> parse_tick_record(const std::uint8_t* r, unsigned max_count = 0x7F);
-// Six bytes of 0xFF: erased flash (at a tick position, the end of a region).
+// Six bytes of 0xFF: erased flash (at a tick position, the end of a region unless the log
+// resumes at a later page boundary).
 bool erased_record(const std::uint8_t* r);
+// One 6-byte record read as a gap record: magic 0xA6, 32-bit length in Timer1 counts
+// (0xFFFFFFFF = unknown), checksum making the six bytes sum to 0. nullopt when it is not one.
+struct GapRecordFields {
+    std::uint32_t length_counts = 0;
+    bool unknown() const { return length_counts == kGapUnknown; }
+};
+std::optional<GapRecordFields> parse_gap_record(const std::uint8_t* r);
+// The SST25VF064C's page (docs/formats.md): the firmware never programs across one, and after a
+// damaged record it resumes at the next page boundary that reads erased.
+constexpr std::uint32_t kFlashPage = 256;
 
 // Reads a whole file; throws DecodeError if it cannot.
 std::vector<std::uint8_t> read_file_bytes(const std::string& path);

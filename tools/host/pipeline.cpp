@@ -45,6 +45,22 @@ DecodedLog decode_source(const std::string& dir, const std::string& source, std:
     return decode_flash(read_file_bytes(flash.string()));
 }
 
+// The longest restart gap searched for when aligning a segment after an unknown gap with the
+// truth, and how much of the segment the correlation uses.
+constexpr double kMaxRestartGap_s = 30.0, kSegmentAnalysis_s = 30.0;
+
+// The rows of each segment of the log (split at unknown gaps): a segment's rows start where its
+// first tick's samples may start, one period before that tick's ISR.
+std::vector<ImuSeries> split_segments(const ImuSeries& imu, const DecodedLog& log) {
+    std::vector<ImuSeries> parts(std::max<std::size_t>(1, log.segments.size()));
+    std::size_t k = 0;
+    for (const auto& s : imu.samples) {
+        while (k + 1 < log.segments.size() && s.t_s >= log.tick_time_s(log.segments[k + 1].first_tick) - kTickPeriod_s) ++k;
+        parts[k].samples.push_back(s);
+    }
+    return parts;
+}
+
 // Samples with an axis at full scale: the sensor clipped, and no filter can recover the motion.
 // MMA8451Q: 14-bit left-justified, -8192..8191 counts (datasheet, OUT_X_MSB/LSB); IMU-3000:
 // 16-bit, -32768..32767 (datasheet, GYRO_XOUT_H/L).
@@ -71,9 +87,18 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     pc["source"] = used;
     pc["ticks"] = log.tick_count();
     pc["clean"] = log.clean();
-    pc["crc_ok"] = log.crc_ok;
+    pc["crc"] = crc_state_name(log.crc);
+    pc["crc_ok"] = log.crc == CrcState::ok ? Json(true) : log.crc == CrcState::mismatch ? Json(false) : Json(nullptr);
     pc["damaged"] = log.damaged.size();
+    pc["warnings"] = log.warnings;
+    // Ticks missing in each region (docs/decode.md), not the overflow-flagged ones.
     pc["lost_ticks"] = {{"accel", log.accel.lost_ticks.size()}, {"gyro", log.gyro.lost_ticks.size()}};
+    Json gaps = Json::array();
+    for (const auto& g : log.gaps)
+        gaps.push_back({{"before_tick", g.before_tick},
+                        {"length_s", g.length_counts ? Json(g.length_s()) : Json(nullptr)},
+                        {"t_s", log.tick_time_s(g.before_tick)}});
+    pc["gaps"] = gaps;
     pc["saturated"] = {{"accel", saturated(log.accel, true)}, {"gyro", saturated(log.gyro, false)}};
 
     Calibration cal;
@@ -82,8 +107,8 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     TimebaseReport tb;
     ImuSeries imu = to_imu(log, o.timebase, have_cal ? &cal : nullptr, &tb);
     pc["timebase"] = timebase_name(o.timebase);
-    pc["accel_rate_hz"] = tb.accel_rate_hz;
-    pc["gyro_rate_hz"] = tb.gyro_rate_hz;
+    pc["accel_rate_hz"] = number_or_null(tb.accel_rate_hz);  // null: no sample, not measured
+    pc["gyro_rate_hz"] = number_or_null(tb.gyro_rate_hz);
     pc["rows"] = imu.samples.size();
     pc["calibration"] = have_cal ? o.calibration_path : "";
     write_ticks_csv((fs::path(dir) / "ticks.csv").string(), log);
@@ -103,14 +128,59 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     CsvTable truth_table;
     if (have_truth) truth_table = read_csv(truth_csv);
     double fallback = o.fallback_offset_s;
-    if (!log.gyro.ticks.empty() || !log.accel.ticks.empty()) fallback -= tick_time_s(log.first_tick) - kTickPeriod_s;
+    if (!log.gyro.ticks.empty() || !log.accel.ticks.empty()) fallback -= log.tick_time_s(log.first_tick) - kTickPeriod_s;
+    RateTruth rt;
+    if (have_truth) rt = rate_truth(truth_table);
     TimeOffset off{fallback, std::nan(""), false};
-    if (have_truth) off = estimate_time_offset(imu, rate_truth(truth_table), fallback);
-    imu = shift_time(imu, off.offset_s);
+    const std::vector<ImuSeries> parts = split_segments(imu, log);
+    if (have_truth) off = estimate_time_offset(parts.front(), rt, fallback);
     pc["time_offset_s"] = off.offset_s;
     pc["time_offset_from"] = off.from_correlation ? "gyro correlation" : "first Timer1 interrupt";
     pc["time_offset_corr"] = number_or_null(off.corr);
+    // After an unknown gap (a restart) the decoded times are a lower bound: each later segment is
+    // aligned with the truth on its own, searching from the previous segment's offset up to
+    // kMaxRestartGap_s later (the gap is not negative); with too little rotation to tell, it keeps
+    // the previous offset (the gap taken as zero).
+    ImuSeries aligned = shift_time(parts.front(), off.offset_s);
+    Json segs = Json::array();
+    double prev = off.offset_s;
+    for (std::size_t i = 0; i < log.segments.size(); ++i) {
+        const LogSegment& sg = log.segments[i];
+        TimeOffset so = off;
+        if (i > 0) {
+            so = TimeOffset{prev, std::nan(""), false};
+            if (have_truth && !parts[i].samples.empty() && !rt.t_s.empty()) {
+                // The gap is at least 0 and at most what is left of the truth after the segment's start.
+                const double g = std::min(kMaxRestartGap_s, rt.t_s.back() - (parts[i].samples.front().t_s + prev));
+                if (g > 0) {
+                    so = estimate_time_offset(parts[i], rt, prev + 0.5 * (g - 0.5), 0.5 * (g + 0.5), kSegmentAnalysis_s);
+                    if (!so.from_correlation) so = TimeOffset{prev, std::nan(""), false};
+                }
+            }
+            const ImuSeries sh = shift_time(parts[i], so.offset_s);
+            for (const auto& x : sh.samples)  // rows stay in time order
+                if (aligned.samples.empty() || x.t_s > aligned.samples.back().t_s) aligned.samples.push_back(x);
+            prev = so.offset_s;
+        }
+        segs.push_back({{"first_tick", sg.first_tick},
+                        {"last_tick", sg.last_tick},
+                        {"rows", parts[i].samples.size()},
+                        {"time_offset_s", so.offset_s},
+                        {"time_offset_from", so.from_correlation ? "gyro correlation"
+                                             : i == 0            ? "first Timer1 interrupt"
+                                                                 : "previous segment (gap taken as zero)"},
+                        {"time_offset_corr", number_or_null(so.corr)}});
+    }
+    pc["segments"] = segs;
+    imu = aligned;
     write_imu_csv((fs::path(dir) / "imu.csv").string(), imu);
+    // A sensor without a sample (its imu.csv columns are nan): nothing to fuse.
+    if (log.accel.sample_count() == 0 || log.gyro.sample_count() == 0) {
+        pc["note"] = fmt::format("no {} samples decoded: nothing to fuse",
+                                 log.accel.sample_count() == 0 ? "accelerometer" : "gyro");
+        out["pc"] = pc;
+        return out;
+    }
 
     const auto est = fuse(imu, o.filter, o.params, o.mount);
     const bool p_trace = find_filter(o.filter).has_p_trace;

@@ -19,13 +19,19 @@ Eigen::Vector3d sample_units(const std::array<std::int16_t, 3>& w, SensorKind ki
 
 namespace {
 
-// Runs of ticks whose sample chain is unbroken: consecutive tick numbers, no overflow.
-std::vector<std::pair<std::size_t, std::size_t>> tick_segments(const SensorLog& log) {
+bool gap_before(const std::vector<GapData>& gaps, std::uint32_t tick) {
+    for (const auto& g : gaps)
+        if (g.before_tick == tick) return true;
+    return false;
+}
+
+// Runs of ticks whose sample chain is unbroken: consecutive tick numbers, no overflow, no gap.
+std::vector<std::pair<std::size_t, std::size_t>> tick_segments(const SensorLog& log, const std::vector<GapData>& gaps) {
     std::vector<std::pair<std::size_t, std::size_t>> seg;
     const auto& t = log.ticks;
     std::size_t b = 0;
     for (std::size_t i = 1; i <= t.size(); ++i) {
-        if (i == t.size() || t[i].tick != t[i - 1].tick + 1 || t[i].overflow) {
+        if (i == t.size() || t[i].tick != t[i - 1].tick + 1 || t[i].overflow || gap_before(gaps, t[i].tick)) {
             if (i > b) seg.emplace_back(b, i);
             b = i;
         }
@@ -35,10 +41,16 @@ std::vector<std::pair<std::size_t, std::size_t>> tick_segments(const SensorLog& 
 
 }  // namespace
 
-SensorTimeline estimate_timeline(const SensorLog& log, SensorKind kind, const SensorCal* cal, double T) {
+SensorTimeline estimate_timeline(const SensorLog& log, SensorKind kind, const SensorCal* cal, double T,
+                                 const std::vector<GapData>& gaps) {
     SensorTimeline tl;
-    const auto segs = tick_segments(log);
-    const auto tick_t = [&](std::uint32_t k) { return tick_time_s(k, T); };
+    const auto segs = tick_segments(log, gaps);
+    const auto tick_t = [&](std::uint32_t k) {
+        double t = tick_time_s(k, T);
+        for (const auto& g : gaps)
+            if (g.before_tick <= k) t += g.length_s();
+        return t;
+    };
 
     // Pooled least squares of cumulative count N against tick time, one intercept per segment.
     double sxy = 0, sxx = 0;
@@ -108,7 +120,7 @@ SensorTimeline estimate_timeline(const SensorLog& log, SensorKind kind, const Se
         }
         p = 0.5 * (a + c);
     }
-    tl.rate_hz = 1.0 / p;
+    tl.rate_hz = total > 0 ? 1.0 / p : std::nan("");  // no sample: nothing measured
     std::vector<double> t0s;
     width(p, &t0s);
     for (std::size_t si = 0; si < segs.size(); ++si) {
@@ -161,9 +173,13 @@ private:
 
 ImuSeries resample_linear(const SensorTimeline& accel, const SensorTimeline& gyro, double rate_hz) {
     ImuSeries out;
-    if (accel.t_s.size() < 2 || gyro.t_s.size() < 2) return out;
-    const double lo = std::max(accel.t_s.front(), gyro.t_s.front());
-    const double hi = std::min(accel.t_s.back(), gyro.t_s.back());
+    // A sensor without any sample: the other alone, nan in its columns.
+    const bool no_a = accel.t_s.empty(), no_g = gyro.t_s.empty();
+    if (no_a && no_g) return out;
+    if ((!no_a && accel.t_s.size() < 2) || (!no_g && gyro.t_s.size() < 2)) return out;
+    const double lo = no_a ? gyro.t_s.front() : no_g ? accel.t_s.front() : std::max(accel.t_s.front(), gyro.t_s.front());
+    const double hi = no_a ? gyro.t_s.back() : no_g ? accel.t_s.back() : std::min(accel.t_s.back(), gyro.t_s.back());
+    const Eigen::Vector3d nan3 = Eigen::Vector3d::Constant(std::nan(""));
     if (hi < lo) return out;
     Interp ia(accel), ig(gyro);
     // Grid points n / rate_hz; n computed, not accumulated, so times stay exact.
@@ -174,8 +190,8 @@ ImuSeries resample_linear(const SensorTimeline& accel, const SensorTimeline& gyr
         const double t = static_cast<double>(n) / rate_hz;
         ImuSample s;
         s.t_s = t;
-        const bool a = ia.at(t, s.accel_g);
-        const bool g = ig.at(t, s.gyro_dps);
+        const bool a = no_a ? (s.accel_g = nan3, true) : ia.at(t, s.accel_g);
+        const bool g = no_g ? (s.gyro_dps = nan3, true) : ig.at(t, s.gyro_dps);
         if (a && g) out.samples.push_back(s);
     }
     return out;
@@ -193,10 +209,21 @@ ImuSeries seed_series(const DecodedLog& log, const Calibration* cal, TimebaseRep
     const SensorCal* cg = cal && cal->gyro ? &*cal->gyro : nullptr;
     bool have_a = false, have_g = false;
     Eigen::Vector3d last_a = Eigen::Vector3d::Zero(), last_g = Eigen::Vector3d::Zero();
-    for (const auto& g : log.gyro.ticks) {
-        const auto it = acc.find(g.tick);
-        if (it == acc.end()) continue;  // lost in the other region: no rows for this tick
-        const TickData& a = *it->second;
+    // A sensor that gave no sample at all does not hold the other back: nan in its columns.
+    const bool no_a = log.accel.sample_count() == 0, no_g = log.gyro.sample_count() == 0;
+    const Eigen::Vector3d nan3 = Eigen::Vector3d::Constant(std::nan(""));
+    if (no_a && no_g) return out;
+    if (no_a) last_a = nan3, have_a = true;
+    if (no_g) last_g = nan3, have_g = true;
+    const TickData empty{};
+    std::map<std::uint32_t, const TickData*> gyr;
+    for (const auto& t : log.gyro.ticks) gyr[t.tick] = &t;
+    std::vector<std::uint32_t> ticks;  // the ticks with rows: both sensors', or the one that has samples
+    for (const auto& t : (no_g ? log.accel.ticks : log.gyro.ticks))
+        if (no_a || no_g || acc.count(t.tick)) ticks.push_back(t.tick);  // lost in the other region: no rows
+    for (const std::uint32_t k : ticks) {
+        const TickData& a = no_a ? empty : *acc.at(k);
+        const TickData& g = no_g ? empty : *gyr.at(k);
         Eigen::Vector3d va[kPerTick], vg[kPerTick];
         const auto fill = [&](const TickData& t, SensorKind kind, const SensorCal* c, Eigen::Vector3d* v,
                               Eigen::Vector3d& last, bool& have) {
@@ -211,18 +238,21 @@ ImuSeries seed_series(const DecodedLog& log, const Calibration* cal, TimebaseRep
             }
             if (t.samples.size() > kPerTick) rep.dropped += t.samples.size() - kPerTick;
         };
-        fill(a, SensorKind::accel, ca, va, last_a, have_a);
-        fill(g, SensorKind::gyro, cg, vg, last_g, have_g);
+        if (!no_a) fill(a, SensorKind::accel, ca, va, last_a, have_a);
+        else std::fill(va, va + kPerTick, nan3);
+        if (!no_g) fill(g, SensorKind::gyro, cg, vg, last_g, have_g);
+        else std::fill(vg, vg + kPerTick, nan3);
         if (!have_a || !have_g) continue;  // nothing yet to pad with
         for (int i = 0; i < kPerTick; ++i) {
             ImuSample s;
-            s.t_s = static_cast<double>(g.tick) * kTickPeriod_s + i * kTickPeriod_s / kPerTick;
+            s.t_s = log.tick_time_s(k) - kTickPeriod_s + i * kTickPeriod_s / kPerTick;
             s.accel_g = va[i];
             s.gyro_dps = vg[i];
             out.samples.push_back(s);
         }
     }
-    rep.accel_rate_hz = rep.gyro_rate_hz = kPerTick / kTickPeriod_s;
+    rep.accel_rate_hz = no_a ? std::nan("") : kPerTick / kTickPeriod_s;
+    rep.gyro_rate_hz = no_g ? std::nan("") : kPerTick / kTickPeriod_s;
     return out;
 }
 
@@ -246,8 +276,10 @@ ImuSeries to_imu(const DecodedLog& log, Timebase tb, const Calibration* cal, Tim
     if (tb == Timebase::seed) {
         out = seed_series(log, cal, rep);
     } else {
-        SensorTimeline a = estimate_timeline(log.accel, SensorKind::accel, cal && cal->accel ? &*cal->accel : nullptr);
-        const SensorTimeline g = estimate_timeline(log.gyro, SensorKind::gyro, cal && cal->gyro ? &*cal->gyro : nullptr);
+        SensorTimeline a = estimate_timeline(log.accel, SensorKind::accel, cal && cal->accel ? &*cal->accel : nullptr,
+                                             kTickPeriod_s, log.gaps);
+        const SensorTimeline g = estimate_timeline(log.gyro, SensorKind::gyro, cal && cal->gyro ? &*cal->gyro : nullptr,
+                                                   kTickPeriod_s, log.gaps);
         if (accel_via_aux(log) && !a.t_s.empty()) {
             // The zero record, and any more zeros before the MMA8451Q's first conversion (its
             // turn-on time, 2/ODR + 1 ms, can exceed one gyro period), are not data.

@@ -30,7 +30,8 @@ namespace emu::host {
 enum class Timebase { seed, resample };
 const char* timebase_name(Timebase t);
 
-// tick_time_s(k): the ISR time of tick number k, (k + 1) · kTickPeriod_s (log_decode.hpp).
+// tick_time_s(k): the ISR time of tick number k, (k + 1) · kTickPeriod_s (log_decode.hpp), plus
+// the known gaps before it (DecodedLog::tick_time_s, docs/formats.md's gap record).
 
 enum class SensorKind { accel, gyro };
 
@@ -39,7 +40,7 @@ struct SensorTimeline {
     std::vector<double> t_s;
     std::vector<Eigen::Vector3d> value;
     std::vector<std::size_t> segment_start;  // first sample index of each run without a gap
-    double rate_hz = 0;                      // estimated sample rate
+    double rate_hz = 0;                      // estimated sample rate; NaN when the sensor gave no sample
 };
 
 // Samples of a sensor in units: accel_g / gyro_dps of each register word, then the
@@ -47,7 +48,8 @@ struct SensorTimeline {
 Eigen::Vector3d sample_units(const std::array<std::int16_t, 3>& words, SensorKind kind, const SensorCal* cal);
 
 // Estimates the sample rate and each sample's time (resample time base). Ticks are split into
-// segments at lost ticks and at FIFO overflows (both break the sample chain). Within a
+// segments at lost ticks, at FIFO overflows and at gap records (all break the sample chain);
+// tick k's time is (k + 1)·T plus the known `gaps` before it. Within a
 // segment, sample j is at t0 + j·p. Every tick k bounds p and t0: the read at T_k came after
 // sample N_k - 1 and before sample N_k (N_k: samples so far in the segment), i.e.
 // T_k - N_k·p < t0 <= T_k - (N_k - 1)·p. p is the period that leaves the widest t0 interval
@@ -56,10 +58,12 @@ Eigen::Vector3d sample_units(const std::array<std::int16_t, 3>& words, SensorKin
 // gives the same count every tick (f·T_tick close to a whole number, as 110 Hz and 90 Hz are),
 // it is known only to within half a sample period.
 SensorTimeline estimate_timeline(const SensorLog& log, SensorKind kind, const SensorCal* cal,
-                                 double tick_period_s = kTickPeriod_s);
+                                 double tick_period_s = kTickPeriod_s, const std::vector<GapData>& gaps = {});
 
 // Interpolates two timelines linearly onto t = n / rate_hz where both have samples on both
 // sides within one segment; grid points in a gap are left out (no row), so t_s jumps there.
+// A sensor without a single sample (a sensor that never answered) does not hold the other
+// back: the rows follow the other sensor, with nan in the silent one's columns.
 ImuSeries resample_linear(const SensorTimeline& accel, const SensorTimeline& gyro, double rate_hz = 100.0);
 
 // The accelerometer was read through the IMU-3000's aux master (jumpers J2/J3 2-3,
@@ -72,7 +76,7 @@ bool accel_via_aux(const DecodedLog& log);
 // What to_imu did, for the report.
 struct TimebaseReport {
     Timebase timebase = Timebase::resample;
-    double accel_rate_hz = 0, gyro_rate_hz = 0;  // estimated (resample) or 10 / T_tick (seed)
+    double accel_rate_hz = 0, gyro_rate_hz = 0;  // estimated (resample) or 10 / T_tick (seed); NaN: no sample
     std::size_t accel_segments = 0, gyro_segments = 0;
     std::size_t rows = 0;
     std::size_t padded = 0, dropped = 0;  // seed: samples added by padding, extras dropped

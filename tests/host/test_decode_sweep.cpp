@@ -176,6 +176,7 @@ TEST_CASE("power-loss sweep: 201 cut instants inside one tick's ISR - decoded = 
             REQUIRE(D.size() == kFlash);
             // Ground truth, per region: the whole ticks' numbers.
             std::set<std::uint32_t> whole[2];
+            std::map<std::uint32_t, std::size_t> where[2];  // the whole ticks' offsets
             std::uint32_t next = 0;
             std::size_t pos[2];
             for (int r = 0; r < 2; ++r) pos[r] = firmware_scan(S, kRegions[r], next);
@@ -184,7 +185,7 @@ TEST_CASE("power-loss sweep: 201 cut instants inside one tick's ISR - decoded = 
                 for (const auto& t : ref_ticks[r]) {
                     const bool same = std::equal(R.begin() + static_cast<long>(t.off), R.begin() + static_cast<long>(t.off + t.len),
                                                  S.begin() + static_cast<long>(t.off));
-                    if (same) whole[r].insert(t.tick);
+                    if (same) whole[r].insert(t.tick), where[r][t.tick] = t.off;
                     else if (!erased(S, t.off)) any_torn = true;  // partly programmed
                 }
                 // The first boot's bytes are still there in the final image.
@@ -193,7 +194,7 @@ TEST_CASE("power-loss sweep: 201 cut instants inside one tick's ISR - decoded = 
                 const auto second = walk(D, pos[r], kRegions[r]);
                 REQUIRE_MESSAGE(!second.empty(), kRegions[r].name, ": the second boot wrote nothing at ", pos[r]);
                 CHECK(second.front().tick == next);
-                for (const auto& t : second) whole[r].insert(t.tick);
+                for (const auto& t : second) whole[r].insert(t.tick), where[r][t.tick] = t.off;
             }
             std::uint32_t lo = ~0u, hi = 0;
             for (int r = 0; r < 2; ++r)
@@ -212,12 +213,9 @@ TEST_CASE("power-loss sweep: 201 cut instants inside one tick's ISR - decoded = 
                 CAPTURE(kRegions[r].name);
                 CHECK_MESSAGE(decoded == whole[r], "decoded ", numbers_text(decoded), " whole ", numbers_text(whole[r]));
                 CHECK_MESSAGE(lost == want_lost, "lost ", numbers_text(lost), " want ", numbers_text(want_lost));
-                // A decoded tick holds the reference's samples (first boot) or lies after the restart.
+                // Each decoded tick is read from where that whole tick lies.
                 for (const auto& t : s.ticks)
-                    for (const auto& rt : ref_ticks[r])
-                        if (rt.tick == t.tick && rt.off == t.offset)
-                            CHECK(std::equal(R.begin() + static_cast<long>(rt.off), R.begin() + static_cast<long>(rt.off + rt.len),
-                                             D.begin() + static_cast<long>(rt.off)));
+                    if (where[r].count(t.tick)) CHECK(t.offset == where[r][t.tick]);
                 loss = loss || !want_lost.empty();
                 outcomes[fmt::format("{} lost {}", kRegions[r].name, numbers_text(want_lost))]++;
             }

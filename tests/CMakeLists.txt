@@ -5,6 +5,8 @@ include(${doctest_DIR}/doctest.cmake)
 file(GLOB_RECURSE EMU_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # tests/host has its own binary: the PC side links no SystemC and builds in seconds.
 list(FILTER EMU_TEST_SOURCES EXCLUDE REGEX "/tests/host/")
+# tests/conformance has its own binary (tests/conformance/CMakeLists.txt).
+list(FILTER EMU_TEST_SOURCES EXCLUDE REGEX "/tests/conformance/")
 add_executable(emu_tests ${EMU_TEST_SOURCES})
 target_include_directories(emu_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(emu_tests PRIVATE emu_sim doctest::doctest)
@@ -30,6 +32,8 @@ target_compile_definitions(emu_host_tests PRIVATE
   EMU_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   EMU_BINARY="$<TARGET_FILE:emu>")
 doctest_discover_tests(emu_host_tests TEST_PREFIX "host/" ADD_LABELS 1)
+
+add_subdirectory(conformance)
 
 # ctest cuts a discovered test's name at ';' and then runs a filter that matches nothing, which
 # it reports as passed: refuse such names at configure time.

@@ -165,10 +165,20 @@ TEST_CASE("mma8451q: configuration writes while ACTIVE are ignored and reported,
     b.host.write(Mma8451q::CTRL_REG4, 0x01);
     CHECK(b.host.read1(Mma8451q::CTRL_REG4) == 0x00);
     CHECK(b.findings("config-ignored-active") == 3);
-    // A new DR together with ACTIVE = 0: only ACTIVE takes effect.
+    // A new DR while ACTIVE stays: DR is not taken, and that is reported.
+    b.host.write(Mma8451q::CTRL_REG1, 0x21);
+    CHECK(b.host.read1(Mma8451q::CTRL_REG1) == kActive100Hz);
+    CHECK(b.findings("config-ignored-active") == 4);
+    // A new DR together with ACTIVE = 0 is the STANDBY selection (CTRL_REG1 note: "except for
+    // STANDBY mode selection"): taken whole, silently (Linux mma8452_standby() does this).
     b.host.write(Mma8451q::CTRL_REG1, 0x20);
-    CHECK(b.host.read1(Mma8451q::CTRL_REG1) == 0x18);
+    CHECK(b.host.read1(Mma8451q::CTRL_REG1) == 0x20);
     CHECK(b.host.read1(Mma8451q::SYSMOD) == 0x00);
+    CHECK(b.findings("config-ignored-active") == 4);
+    // And CTRL_REG1 = 0x00 (Adafruit setDataRate()/setRange()) likewise.
+    b.host.write(Mma8451q::CTRL_REG1, kActive100Hz | 0x04);
+    b.host.write(Mma8451q::CTRL_REG1, 0x00);
+    CHECK(b.host.read1(Mma8451q::CTRL_REG1) == 0x00);
     CHECK(b.findings("config-ignored-active") == 4);
     // F_SETUP and threshold registers may be written while ACTIVE (register note 3).
     b.host.write(Mma8451q::CTRL_REG1, kActive100Hz);
@@ -318,6 +328,24 @@ TEST_CASE("mma8451q: circular FIFO keeps the newest 32 samples and flags overflo
     CHECK(counts14(d[6 * 31], d[6 * 31 + 1]) == 8 * 50);
     CHECK(b.host.read1(Mma8451q::STATUS) == 0x00);
     CHECK(b.dev.fifo_high_water() == 32);
+    // 18 samples were overwritten: all counted (they are lost to the reader), reported once,
+    // at info level (circular mode's defined behaviour), with the first one's time.
+    CHECK(b.dev.fifo_overflows() == 18);
+    CHECK(b.findings("fifo-overflow") == 1);
+    REQUIRE(b.diag.findings().size() >= 1);
+    bool seen = false;
+    for (const auto& f : b.diag.findings())
+        if (f.code == "fifo-overflow") {
+            seen = true;
+            CHECK(f.severity == emu::Severity::info);
+            CHECK(std::abs(f.t.to_seconds() - sample_ms(32) / 1000) < 0.5e-3);  // sample 32 overwrote sample 0
+        }
+    CHECK(seen);
+    // A new full spell after a read is reported again, once.
+    b.host.at_ms(sample_ms(49 + 40) + 1);
+    CHECK(b.host.read1(Mma8451q::STATUS) == (0x80 | 32));
+    CHECK(b.dev.fifo_overflows() == 18 + 8);
+    CHECK(b.findings("fifo-overflow") == 2);
 }
 
 TEST_CASE("mma8451q: trigger mode FIFO holds F_WMRK samples, then 32 - F_WMRK more after the trigger") {
@@ -526,20 +554,81 @@ TEST_CASE("mma8451q: offset registers add 2 mg per LSB before the output registe
     CHECK(counts14(d[0], d[1]) == 16 * 2);
 }
 
-TEST_CASE("mma8451q: software reset restores reset values and NACKs the address while it boots") {
+TEST_CASE("mma8451q: software reset restores reset values, RST reads 1 while it boots, writes then are lost") {
     Bench b;
     b.host.write(Mma8451q::XYZ_DATA_CFG, 0x02);
     b.host.write(Mma8451q::F_SETUP, 0x8A);
     b.host.write(Mma8451q::CTRL_REG1, kActive100Hz);
-    CHECK(b.host.write(Mma8451q::CTRL_REG2, 0x40));  // RST works while ACTIVE and is ACKed
-    CHECK_FALSE(b.host.write(Mma8451q::CTRL_REG1, 0x01));  // 100 us later: still booting
-    b.host.t += sc_time(1, SC_MS);
-    CHECK(b.host.read1(Mma8451q::CTRL_REG2) == 0x00);  // RST self-cleared
+    const sc_time rst_at = b.host.t + sc_time(100, SC_US);  // START, address, register, data: 4 x 25 us
+    CHECK(b.host.write(Mma8451q::CTRL_REG2, 0x40));        // RST works while ACTIVE and is ACKed
+    // The part answers while it boots: CTRL_REG2 reads RST = 1 (datasheet CTRL_REG2 RST bit:
+    // de-asserted at the end of the boot), the registers already read their reset values.
+    CHECK(b.host.read1(Mma8451q::CTRL_REG2) == 0x40);
+    CHECK(b.host.read1(Mma8451q::XYZ_DATA_CFG) == 0x00);
+    // A write now is ACKed but lost, and says which register and value.
+    CHECK(b.host.write(Mma8451q::CTRL_REG1, 0x01));
+    CHECK(b.findings("write-during-boot") == 1);
+    bool named = false;
+    for (const auto& f : b.diag.findings())
+        if (f.code == "write-during-boot") {
+            CHECK(f.severity == emu::Severity::warning);
+            named = f.message.find("0x01 to CTRL_REG1") != std::string::npos;
+        }
+    CHECK(named);
+    CHECK_FALSE(b.dev.active());
+    // boot_time_s after the RST write, RST reads 0 and writes take again.
+    b.host.at(rst_at + sc_time(b.dev.config().boot_time_s, SC_SEC));
+    CHECK(b.host.read1(Mma8451q::CTRL_REG2) == 0x00);
     CHECK(b.host.read1(Mma8451q::XYZ_DATA_CFG) == 0x00);
     CHECK(b.host.read1(Mma8451q::F_SETUP) == 0x00);
     CHECK(b.host.read1(Mma8451q::CTRL_REG1) == 0x00);
     CHECK(b.host.read1(Mma8451q::PL_CFG) == 0x80);
     CHECK(b.host.read1(Mma8451q::SYSMOD) == 0x00);
+    CHECK(b.host.write(Mma8451q::CTRL_REG1, 0x01));
+    CHECK(b.dev.active());
+    CHECK(b.findings("write-during-boot") == 1);
+    CHECK(b.findings("reset-busy") == 0);
+}
+
+TEST_CASE("mma8451q: bytes after RST in the same transaction are NACKed, power-up boot NACKs the address") {
+    Bench b;
+    b.host.bus.start(b.host.tick());
+    CHECK(b.host.bus.address(kAddr, false, b.host.tick()));
+    CHECK(b.host.bus.write(Mma8451q::CTRL_REG2, b.host.tick()));
+    CHECK(b.host.bus.write(0x40, b.host.tick()));         // RST
+    CHECK_FALSE(b.host.bus.write(0x07, b.host.tick()));   // CTRL_REG3: the interface was reset
+    b.host.bus.stop(b.host.tick());
+    CHECK(b.findings("write-during-boot") == 1);
+    b.host.at_ms(5);
+    CHECK(b.host.read1(Mma8451q::CTRL_REG3) == 0x00);
+    // After a supply dropout the part does not answer until it has booted.
+    b.dev.power_cycle(sc_time(10, SC_MS));
+    b.host.at(sc_time(10, SC_MS));
+    CHECK_FALSE(b.host.write(Mma8451q::CTRL_REG1, 0x01));
+    CHECK(b.findings("reset-busy") == 1);
+    b.host.at(sc_time(11, SC_MS));
+    CHECK(b.host.write(Mma8451q::CTRL_REG1, 0x01));
+}
+
+TEST_CASE("mma8451q: a register read after STOP instead of a repeated START returns 0x00 and is reported") {
+    Bench b;
+    // Correct: pointer, repeated START, read (datasheet 5.11.1).
+    CHECK(b.host.read1(Mma8451q::WHO_AM_I) == 0x1A);
+    CHECK(b.findings("read-without-repeated-start") == 0);
+    // Pointer written in its own transaction, STOP, then START + read: 0x00 (NXP forum answer).
+    b.host.bus.start(b.host.tick());
+    CHECK(b.host.bus.address(kAddr, false, b.host.tick()));
+    CHECK(b.host.bus.write(Mma8451q::WHO_AM_I, b.host.tick()));
+    b.host.bus.stop(b.host.tick());
+    b.host.bus.start(b.host.tick());
+    CHECK(b.host.bus.address(kAddr, true, b.host.tick()));
+    CHECK(b.host.bus.read(b.host.tick()) == 0x00);
+    b.host.bus.master_ack(false, b.host.t);
+    b.host.bus.stop(b.host.tick());
+    CHECK(b.findings("read-without-repeated-start") == 1);
+    // The combined format works again afterwards.
+    CHECK(b.host.read1(Mma8451q::WHO_AM_I) == 0x1A);
+    CHECK(b.findings("read-without-repeated-start") == 1);
 }
 
 TEST_CASE("mma8451q: embedded functions read back and enabling one is reported as unmodelled") {

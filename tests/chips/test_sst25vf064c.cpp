@@ -110,6 +110,67 @@ TEST_CASE("sst25vf064c: WEL is set by WREN, needed by program, and cleared after
     CHECK(r.diag.count("flash", "no-wren") == 2);
 }
 
+TEST_CASE("sst25vf064c: WEL stays 1 while BUSY and resets when the program or erase completes") {
+    // Datasheet status register table, WEL row: reset upon completion of Page-Program and
+    // Sector/Block/Chip-Erase; so RDSR reads 03h (BUSY and WEL, BP = 0) until the end. SST's
+    // app-note driver depends on it: Wait_Busy() loops while RDSR == 03h.
+    Rig r;
+    r.unprotect();
+    r.wren();
+    r.program(0x2000, {0x11, 0x22});
+    const sc_time end = r.flash.busy_until();
+    CHECK(r.rdsr() == (Sst25vf064c::SR_BUSY | Sst25vf064c::SR_WEL));
+    CHECK(r.flash.status(end - sc_time(1, SC_US)) == (Sst25vf064c::SR_BUSY | Sst25vf064c::SR_WEL));
+    CHECK(r.flash.status(end) == 0x00);
+    r.t = end;
+    CHECK(r.rdsr() == 0x00);
+    r.program(0x2002, {0x33});  // WEL reset at completion: no WREN, ignored
+    CHECK(r.diag.count("flash", "no-wren") == 1);
+    r.wren();
+    r.frame({0x20, 0x00, 0x30, 0x00});  // sector erase
+    CHECK(r.rdsr() == 0x03);
+    r.wait_ready();
+    CHECK(r.rdsr() == 0x00);
+}
+
+TEST_CASE("sst25vf064c: EWSR arms only a WRSR that follows it at once") {
+    // Datasheet, Enable-Write-Status-Register: the WRSR must be executed immediately after EWSR.
+    Rig r;
+    r.frame({0x50});        // EWSR
+    r.rdsr();               // anything else in between disarms it
+    r.frame({0x01, 0x00});  // WRSR: ignored
+    CHECK((r.rdsr() & Sst25vf064c::SR_BP_MASK) == Sst25vf064c::SR_BP_MASK);
+    CHECK(r.diag.count("flash", "no-wren") == 1);
+    REQUIRE(r.flash.hazards().size() == 1);
+    CHECK(r.flash.hazards()[0].what.find("0x05 came between") != std::string::npos);
+    r.frame({0x50});
+    r.frame({0x01, 0x00});  // immediately after: taken
+    CHECK((r.rdsr() & Sst25vf064c::SR_BP_MASK) == 0);
+    r.frame({0x01, 0x3C});  // EWSR was consumed by the WRSR before
+    CHECK((r.rdsr() & Sst25vf064c::SR_BP_MASK) == 0);
+    CHECK(r.diag.count("flash", "no-wren") == 2);
+}
+
+TEST_CASE("sst25vf064c: a power loss while BUSY reports the address being programmed or erased") {
+    Rig r;
+    r.unprotect();
+    r.wren();
+    r.program(0x123456, {0x00});
+    r.flash.power_cycle(r.t + sc_time(100, SC_US), r.t + sc_time(10, SC_MS));
+    REQUIRE(r.flash.hazards().size() == 1);
+    CHECK(r.flash.hazards()[0].code == "power-lost-busy");
+    CHECK(r.flash.hazards()[0].address == 0x123456);
+    CHECK(r.flash.hazards()[0].what.find("page program at 0x123456") != std::string::npos);
+    r.t += sc_time(20, SC_MS);
+    r.unprotect();
+    r.wren();
+    r.frame({0x20, 0x45, 0x67, 0x89});  // sector erase of 0x456000
+    r.flash.power_cycle(r.t + sc_time(1, SC_MS), r.t + sc_time(10, SC_MS));
+    REQUIRE(r.flash.hazards().size() == 2);
+    CHECK(r.flash.hazards()[1].address == 0x456000);
+    CHECK(r.flash.hazards()[1].what.find("sector erase at 0x456000") != std::string::npos);
+}
+
 TEST_CASE("sst25vf064c: a page program past the page end wraps to the start of the same page") {
     Rig r;
     r.unprotect();

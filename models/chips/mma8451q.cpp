@@ -9,6 +9,7 @@
 namespace emu::chips {
 
 using sc_core::sc_time;
+using sc_core::SC_ZERO_TIME;
 using A = Mma8451q::Access;
 using L = Mma8451q::Lock;
 
@@ -55,7 +56,11 @@ void Mma8451q::reset_registers() {
 
 void Mma8451q::power_cycle(const sc_time& t) {
     reset_registers();
-    reset_until_ = t + sc_time(cfg_.boot_time_s, sc_core::SC_SEC);
+    // Power-up boot: the part does not answer its address until it has booted (UNCONFIRMED
+    // duration, the same boot_time_s as after a software reset; see mma8451q.hpp Notes).
+    power_up_until_ = t + sc_time(cfg_.boot_time_s, sc_core::SC_SEC);
+    reset_until_ = SC_ZERO_TIME;
+    in_transaction_ = false;
     update_pins(t);
 }
 
@@ -243,6 +248,7 @@ void Mma8451q::trigger_event(const sc_time& t) {
 void Mma8451q::fifo_flush() {
     fifo_head_ = fifo_count_ = 0;
     fifo_ovf_ = false;
+    ovf_reported_ = false;
     src_fifo_ = false;
 }
 
@@ -266,11 +272,20 @@ void Mma8451q::fifo_push(std::uint64_t k) {
             fifo_head_ = (fifo_head_ + 1) % kFifoDepth;
             --fifo_count_;
             if (cap == kFifoDepth) {
+                // Circular mode's defined behaviour (datasheet F_SETUP F_MODE = 01: "the FIFO
+                // ... the oldest sample is discarded"): the overwritten sample is lost to a
+                // reader, so it is counted (fifo_overflows(), summary fifo.accel.overflows,
+                // the fifo_overflows check), but reported once per full spell, at info level,
+                // not as a warning per sample.
                 fifo_ovf_ = true;
                 ++fifo_overflows_;
-                report(Severity::warning, sample_time(k), "fifo-overflow",
-                       fmt::format("FIFO full (32 samples): sample {} overwrote the oldest, which is lost. Read the "
-                                   "FIFO more often (at 100 Hz it fills in 0.32 s)", k));
+                if (!ovf_reported_)
+                    report(Severity::info, sample_time(k), "fifo-overflow",
+                           fmt::format("circular FIFO full (32 samples): from sample {} on each new sample "
+                                       "overwrites the oldest until the FIFO is read (F_MODE = 01 behaviour); "
+                                       "the overwritten samples are counted in fifo.accel.overflows. Read the "
+                                       "FIFO more often (at 100 Hz it fills in 0.32 s)", k));
+                ovf_reported_ = true;
                 fifo_event(k);
             }
         } else {
@@ -293,7 +308,10 @@ void Mma8451q::fifo_pop() {
     if (fifo_count_ == 0) return;
     fifo_head_ = (fifo_head_ + 1) % kFifoDepth;
     --fifo_count_;
-    if (fifo_count_ < kFifoDepth) fifo_ovf_ = false;  // F_OVF stays only while still full
+    if (fifo_count_ < kFifoDepth) {
+        fifo_ovf_ = false;  // F_OVF stays only while still full
+        ovf_reported_ = false;
+    }
     if (trace_ && trace_->enabled()) trace_->value(cfg_.name + ".fifo", fifo_count_, 6, last_t_);
 }
 
@@ -384,7 +402,9 @@ std::uint8_t Mma8451q::read_register(std::uint8_t addr, const sc_time& t) {
         case SYSMOD: return active_ ? 0x01 : 0x00;  // 00 STANDBY, 01 WAKE (chips.md 1.2 [C])
         case INT_SOURCE: return int_source();
         case WHO_AM_I: return kWhoAmI;
-        case CTRL_REG2: return static_cast<std::uint8_t>(regs_[CTRL_REG2] & ~kRst);  // RST self-clears
+        case CTRL_REG2:
+            // RST reads 1 while the software reset's boot runs, 0 after (datasheet CTRL_REG2 RST bit).
+            return static_cast<std::uint8_t>((regs_[CTRL_REG2] & ~kRst) | (t < reset_until_ ? kRst : 0));
         default: return regs_[addr];
     }
 }
@@ -400,7 +420,14 @@ void Mma8451q::write_register(std::uint8_t addr, std::uint8_t v, const sc_time& 
     }
     const std::uint8_t old = regs_[addr];
     std::uint8_t nv = static_cast<std::uint8_t>((old & ~ri.writable) | (v & ri.writable));
-    if (active_ && ri.lock == L::standby_only) {
+    // A CTRL_REG1 write that clears ACTIVE is the transition to STANDBY and is taken whole
+    // (datasheet CTRL_REG1 note: "except for STANDBY mode selection, the device must be in
+    // STANDBY mode to change any of the fields"; selecting STANDBY is that exception). Linux
+    // mma8452_standby() writes ctrl_reg1 & ~ACTIVE with a new DR in it, Adafruit's
+    // setDataRate()/setRange() write 0x00: neither is misuse (docs/research/mma8451q-facts.md
+    // item 3).
+    const bool to_standby = addr == CTRL_REG1 && active_ && !(nv & kActive);
+    if (active_ && ri.lock == L::standby_only && !to_standby) {
         // Only CTRL_REG1[ACTIVE] and CTRL_REG2[RST] may change while ACTIVE (register note 4).
         const std::uint8_t free = addr == CTRL_REG1 ? kActive : addr == CTRL_REG2 ? kRst : std::uint8_t{0};
         const std::uint8_t kept = static_cast<std::uint8_t>((old & ~free) | (nv & free));
@@ -412,9 +439,13 @@ void Mma8451q::write_register(std::uint8_t addr, std::uint8_t v, const sc_time& 
         nv = kept;
     }
     if (addr == CTRL_REG2 && (nv & kRst)) {
-        // Software reset: every register to its reset value; the part is busy for boot_time_s.
+        // Software reset (datasheet CTRL_REG2 RST bit): every register to its reset value, the
+        // I2C interface is reset (the rest of this transaction is not taken), and RST reads 1
+        // until the boot ends, then 0 (self-clearing). Drivers poll CTRL_REG2 until RST = 0
+        // (Adafruit_MMA8451 begin(), Linux mma8452_reset()); the part answers meanwhile.
         reset_registers();
         reset_until_ = t + sc_time(cfg_.boot_time_s, sc_core::SC_SEC);
+        i2c_reset_ = true;
         update_pins(t);
         return;
     }
@@ -453,26 +484,58 @@ void Mma8451q::write_register(std::uint8_t addr, std::uint8_t v, const sc_time& 
 // ---- bus ------------------------------------------------------------------------------------------
 
 void Mma8451q::i2c_start(const sc_time&) {
+    // A START while a transaction is open is a repeated START (datasheet 5.11.1).
+    repeated_start_ = in_transaction_;
+    in_transaction_ = true;
     expect_pointer_ = false;
     last_read_ = -1;
+    i2c_reset_ = false;
+    stale_read_ = false;
 }
 
 bool Mma8451q::i2c_address(std::uint8_t, bool read, const sc_time& t) {
-    if (t < reset_until_) {
-        // After a software reset the part does not answer until it has booted (Linux
-        // mma8452.c: "I2C comm not yet restored after reset"; duration UNCONFIRMED).
-        report(Severity::info, t, "reset-busy", "addressed while rebooting after CTRL_REG2.RST: NACK");
+    if (t < power_up_until_) {
+        // Power-up boot: the interface is not up yet (boot_time_s, UNCONFIRMED).
+        report(Severity::info, t, "reset-busy", "addressed while booting after power-up: NACK");
         return false;
     }
     expect_pointer_ = !read;
     last_read_ = -1;
+    if (read && !repeated_start_) {
+        // Datasheet 5.11.1: "the MMA8451Q expects repeated STARTs to be used to randomly read
+        // from specific registers". A read opened by a fresh START (after a STOP) returns 0x00
+        // (NXP's answer on the community forum, thread "MMA8452Q I2C Read Single Byte
+        // problem": WHO_AM_I read 0 when the master sent STOP after the register address).
+        stale_read_ = true;
+        report(Severity::warning, t, "read-without-repeated-start",
+               fmt::format("read opened by START after a STOP (register pointer 0x{:02X} written in an earlier "
+                           "transaction): the part returns 0x00. Use a repeated START between the register "
+                           "address and the read (datasheet 5.11.1)", pointer_));
+    }
     return true;
 }
 
 bool Mma8451q::i2c_write(std::uint8_t byte, const sc_time& t) {
+    if (i2c_reset_) {
+        // The RST write reset the I2C interface: the rest of the transaction is lost.
+        report(Severity::warning, t, "write-during-boot",
+               fmt::format("byte 0x{:02X} after the CTRL_REG2.RST write in the same transaction: the software reset "
+                           "restarted the I2C interface, the byte is lost (NACK)", byte));
+        return false;
+    }
     if (expect_pointer_) {
         pointer_ = byte;
         expect_pointer_ = false;
+        return true;
+    }
+    if (t < reset_until_) {
+        // Booting after CTRL_REG2.RST: registers are being reloaded with their reset values;
+        // the write does not take (datasheet CTRL_REG2 RST bit: poll RST until it reads 0).
+        report(Severity::warning, t, "write-during-boot",
+               fmt::format("write of 0x{:02X} to {} (0x{:02X}) while the software reset's boot runs (until t={}): "
+                           "lost. Poll CTRL_REG2 until RST reads 0 before configuring",
+                           byte, reg_info(pointer_).name, pointer_, format_time(reset_until_)));
+        pointer_ = next_address(pointer_);
         return true;
     }
     write_register(pointer_, byte, t);
@@ -481,6 +544,7 @@ bool Mma8451q::i2c_write(std::uint8_t byte, const sc_time& t) {
 }
 
 std::uint8_t Mma8451q::i2c_read(const sc_time& t) {
+    if (stale_read_) return 0x00;  // see i2c_address: no register is read, nothing changes
     const std::uint8_t a = pointer_;
     const std::uint8_t v = read_register(a, t);
     last_read_ = a;
@@ -489,8 +553,12 @@ std::uint8_t Mma8451q::i2c_read(const sc_time& t) {
 }
 
 void Mma8451q::i2c_stop(const sc_time&) {
+    in_transaction_ = false;
+    repeated_start_ = false;
     expect_pointer_ = false;
     last_read_ = -1;
+    i2c_reset_ = false;
+    stale_read_ = false;
 }
 
 }  // namespace emu::chips

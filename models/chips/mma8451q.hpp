@@ -25,14 +25,24 @@
 //   registers read 0. SYSMOD is never SLEEP. FIFO trigger events come only from
 //   trigger_event() (a stand-in, as the trigger sources are embedded functions).
 // - Writes to STANDBY-only registers while ACTIVE are ignored and reported (datasheet register
-//   note 4; which registers carry it is partly UNCONFIRMED, see the facts file).
+//   note 4; which registers carry it is partly UNCONFIRMED, see the facts file), except a
+//   CTRL_REG1 write that clears ACTIVE: it is the STANDBY selection and is taken whole.
+// - Circular FIFO (F_MODE = 01) overwriting its oldest sample is counted in fifo_overflows()
+//   but reported once per full spell at info level (it is that mode's defined behaviour).
 // - FIFO pop: a sample leaves the FIFO when its last byte (OUT_Z_LSB, or OUT_Z_MSB with F_READ)
 //   is read; the pointer then wraps to 0x01, so a 6·N-byte burst from 0x01 drains N samples
 //   (UNCONFIRMED detail, AN4073 p.9 per chips.md). Reading an empty FIFO returns 0x00 and is
 //   reported.
-// - Software reset: the RST write is ACKed, registers return to reset values at once, and the
-//   part NACKs its address for boot_time_s (Linux mma8452.c polls for this; time UNCONFIRMED).
-// - Power-up is at construction, with no boot delay. Supply current is not modelled here.
+// - Software reset (datasheet CTRL_REG2 RST bit): the RST write is ACKed, registers return to
+//   reset values at once, the rest of that transaction is NACKed (the I2C interface is reset),
+//   and for boot_time_s the part answers but CTRL_REG2 reads RST = 1 and writes are lost
+//   (reported, warning write-during-boot, with register and value). Drivers poll RST until 0
+//   (Adafruit begin(), Linux mma8452_reset()). boot_time_s itself is UNCONFIRMED.
+// - Power-up (construction) has no boot delay; power_cycle() NACKs the address for
+//   boot_time_s. Supply current is not modelled here.
+// - A read opened by a fresh START (register pointer written in an earlier transaction, then
+//   STOP) returns 0x00 and is reported (read-without-repeated-start): datasheet 5.11.1 asks
+//   for a repeated START, NXP's forum answer says such a read gives 0.
 // - Samples held in the FIFO are evaluated when read, with the configuration of the ACTIVE
 //   period they were taken in; a FIFO read in STANDBY after FS/OFF_x were changed there would
 //   use the new values (the silicon keeps the old ones).
@@ -94,7 +104,7 @@ struct Mma8451qConfig {
     // White jitter of each sample instant, RMS seconds (not accumulating; ChipClock). 0 = off;
     // no datasheet figure (the part's oscillator is not specified), assumed ≲ 1 µs if used.
     double clock_jitter_s = 0.0;
-    double boot_time_s = 500e-6;     // after CTRL_REG2.RST: address NACKed (UNCONFIRMED)
+    double boot_time_s = 500e-6;     // boot after CTRL_REG2.RST or power-up (UNCONFIRMED)
     std::string name = "mma8451q";   // source name in findings and traces
 };
 
@@ -249,6 +259,7 @@ private:
     std::array<std::uint64_t, kFifoDepth> fifo_{};
     int fifo_head_ = 0, fifo_count_ = 0, fifo_high_water_ = 0;
     bool fifo_ovf_ = false, src_fifo_ = false, triggered_ = false;
+    bool ovf_reported_ = false;    // circular overflow reported in this full spell
     std::uint64_t fifo_overflows_ = 0;
 
     // Interrupt sources: when each latched bit of INT_SOURCE was set (for pin timing).
@@ -259,7 +270,12 @@ private:
     std::uint8_t pointer_ = 0;
     bool expect_pointer_ = false;
     int last_read_ = -1;           // register read just before, in this transaction
-    sc_core::sc_time reset_until_;
+    bool in_transaction_ = false;  // between START and STOP
+    bool repeated_start_ = false;  // the last START came inside a transaction
+    bool stale_read_ = false;      // this read was opened by a fresh START: it returns 0x00
+    bool i2c_reset_ = false;       // CTRL_REG2.RST written in this transaction
+    sc_core::sc_time reset_until_;     // software reset boot: RST reads 1, writes are lost
+    sc_core::sc_time power_up_until_;  // power-up boot: address NACKed
 
     // In-run bias state: the value at sample k, advanced one sample at a time; a mark every
     // kBiasMark samples lets an earlier sample be recomputed by stepping from its mark, so the

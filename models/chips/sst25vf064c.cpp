@@ -59,11 +59,12 @@ Sst25vf064c::Sst25vf064c(std::string name, Diagnostics& diag) : Sst25vf064c(std:
 void Sst25vf064c::power_cycle(const sc_time& lost_at, const sc_time& back_at) {
     account(lost_at);
     if (busy_until_ > lost_at)
-        hazard(lost_at, "power-lost-busy", 0,
-               fmt::format("power lost while a program or erase was in progress (BUSY until {}): the bytes it was "
+        hazard(lost_at, "power-lost-busy", busy_address_,
+               fmt::format("power lost while a {} at {} was in progress (BUSY until {}): the bytes it was "
                            "writing are undefined on the real part",
-                           format_time(busy_until_)));
+                           busy_what_, hex24(busy_address_), format_time(busy_until_)));
     sr_ = SR_BP_MASK;  // as the constructor: power-up protected
+    wel_until_busy_ends_ = false;
     ewsr_ = false;
     hold_function_ = false;
     busy_until_ = std::min(busy_until_, lost_at);
@@ -82,6 +83,7 @@ void Sst25vf064c::connect_hold(Net* hold) {
             frame_.clear();
             ewsr_ = false;
             sr_ &= static_cast<std::uint8_t>(~SR_WEL);
+            wel_until_busy_ends_ = false;
             diag_.info(t, name_, "reset-pin", "RST# driven low: the instruction in progress is dropped, WEL cleared");
         }
     });
@@ -90,7 +92,17 @@ void Sst25vf064c::connect_hold(Net* hold) {
 // ---- state ------------------------------------------------------------------------------------
 
 std::uint8_t Sst25vf064c::status(const sc_time& t) const {
-    return static_cast<std::uint8_t>((sr_ & ~SR_BUSY) | (busy(t) ? SR_BUSY : 0));
+    std::uint8_t s = static_cast<std::uint8_t>((sr_ & ~SR_BUSY) | (busy(t) ? SR_BUSY : 0));
+    // WEL stays 1 while the program/erase runs and resets at its completion (see start_busy).
+    if (wel_until_busy_ends_ && !busy(t)) s &= static_cast<std::uint8_t>(~SR_WEL);
+    return s;
+}
+
+void Sst25vf064c::settle(const sc_time& t) {
+    if (wel_until_busy_ends_ && !busy(t)) {
+        sr_ &= static_cast<std::uint8_t>(~SR_WEL);
+        wel_until_busy_ends_ = false;
+    }
 }
 
 std::uint32_t Sst25vf064c::protected_from() const {
@@ -157,6 +169,7 @@ void Sst25vf064c::hazard(const sc_time& t, const std::string& code, std::uint32_
 
 void Sst25vf064c::spi_select(const sc_time& t) {
     account(t);
+    settle(t);
     selected_ = true;
     frame_.clear();
 }
@@ -229,6 +242,7 @@ std::uint8_t Sst25vf064c::spi_exchange(std::uint8_t mosi, const sc_time& t) {
 
 void Sst25vf064c::spi_deselect(const sc_time& t) {
     account(t);
+    settle(t);
     selected_ = false;
     if (!frame_.empty()) execute(t);
     frame_.clear();
@@ -256,17 +270,20 @@ bool Sst25vf064c::writable(std::uint32_t from, std::uint32_t to, const sc_time& 
     return true;
 }
 
-void Sst25vf064c::start_busy(const sc_time& t, const sc_time& duration) {
+void Sst25vf064c::start_busy(const sc_time& t, const sc_time& duration, std::uint32_t address, const char* what) {
     account(t);
     busy_until_ = t + duration;
+    busy_address_ = address;
+    busy_what_ = what;
     if (trace_ && trace_->enabled()) {
         trace_->wire(name_ + ".busy", 1, t);
         trace_->wire(name_ + ".busy", 0, busy_until_);
     }
-    // WEL clears when the program, erase or WRSR completes (chips.md 3.2; standard behaviour,
-    // UNCONFIRMED on this part). Nobody can see WEL while BUSY except RDSR, which reads it as it
-    // is: cleared at the start here, a simplification.
-    sr_ &= static_cast<std::uint8_t>(~SR_WEL);
+    // WEL is reset on the instruction's *completion* (datasheet status-register table, WEL row:
+    // "reset ... upon completion of" Page-Program, Sector-/Block-/Chip-Erase), so RDSR reads
+    // BUSY = 1 and WEL = 1 (03h with BP = 0) until the operation ends. SST's app-note driver
+    // relies on it: Wait_Busy() loops while RDSR == 03h.
+    wel_until_busy_ends_ = true;
 }
 
 void Sst25vf064c::erase(std::uint32_t first, std::uint32_t size, const sc_time& t) {
@@ -276,12 +293,20 @@ void Sst25vf064c::erase(std::uint32_t first, std::uint32_t size, const sc_time& 
     if (!writable(first, first + size, t, what)) return;
     std::fill(mem_.begin() + first, mem_.begin() + first + size, 0xFF);
     for (std::uint32_t s = first / kSector; s < (first + size) / kSector; ++s) ++erase_counts_[s];
-    start_busy(t, size == kSize ? chip_erase_time() : size == kSector ? sector_erase_time() : block_erase_time());
+    start_busy(t, size == kSize ? chip_erase_time() : size == kSector ? sector_erase_time() : block_erase_time(), first,
+               what);
 }
 
 void Sst25vf064c::execute(const sc_time& t) {
     const std::uint8_t op = frame_[0];
     const std::size_t n = frame_.size();
+    // EWSR arms only the instruction right after it: "the WRSR instruction must be executed
+    // immediately after the execution of the EWSR instruction" (datasheet, Enable-Write-
+    // Status-Register instruction). Any other instruction in between (RDSR included) disarms it.
+    if (ewsr_ && op != WRSR && op != EWSR) {
+        ewsr_ = false;
+        ewsr_lost_to_ = op;
+    }
     switch (op) {
         case WREN:
             sr_ |= SR_WEL;
@@ -290,16 +315,24 @@ void Sst25vf064c::execute(const sc_time& t) {
             sr_ &= static_cast<std::uint8_t>(~SR_WEL);
             return;
         case EWSR:
-            ewsr_ = true;  // enables the next WRSR only (chips.md 3.2)
+            ewsr_ = true;  // enables the next instruction, if it is WRSR (chips.md 3.2)
+            ewsr_lost_to_ = -1;
             return;
         case WRSR: {
             if (n < 2) return;
-            // Allowed after EWSR or WREN (chips.md 3.2 [C]).
+            // Allowed right after EWSR, or with WEL = 1 (chips.md 3.2 [C]).
             if (!ewsr_ && !(sr_ & SR_WEL)) {
-                hazard(t, "no-wren", 0, "WRSR without EWSR or WREN first: ignored");
+                hazard(t, "no-wren", 0,
+                       ewsr_lost_to_ >= 0
+                           ? fmt::format("WRSR ignored: EWSR was given, but instruction 0x{:02X} came between them and "
+                                         "disarmed it. WRSR must immediately follow EWSR (or WREN)",
+                                         ewsr_lost_to_)
+                           : std::string("WRSR without EWSR or WREN first: ignored"));
+                ewsr_lost_to_ = -1;
                 return;
             }
             ewsr_ = false;
+            ewsr_lost_to_ = -1;
             // BPL = 1 with WP# low makes BP3..0 and BPL read-only (chips.md 3.3 [C]).
             if ((sr_ & SR_BPL) && pin_low(wp_)) {
                 hazard(t, "status-locked", 0, "WRSR while BPL = 1 and WP# is low: the status register is locked, ignored");
@@ -346,7 +379,7 @@ void Sst25vf064c::execute(const sc_time& t) {
                        fmt::format("page program at {} writes 1s over programmed 0s: those bits stay 0 (program only "
                                    "clears bits). Erase the sector first",
                                    hex24(a)));
-            start_busy(t, page_program_time());
+            start_busy(t, page_program_time(), a, "page program");
             return;
         }
         case SECTOR_ERASE:
@@ -378,13 +411,13 @@ void Sst25vf064c::execute(const sc_time& t) {
                 if (at < 8) continue;  // the factory-unique part is not writable
                 security_id_[at] &= frame_[i];
             }
-            start_busy(t, page_program_time());  // assumed like a page program (UNCONFIRMED)
+            start_busy(t, page_program_time(), frame_[1], "security ID program");  // assumed like a page program (UNCONFIRMED)
             return;
         }
         case LOCKOUT_SID:
             if (!writable(0, 0, t, "lockout security ID")) return;
             sr_ |= SR_SEC;
-            start_busy(t, page_program_time());  // assumed (UNCONFIRMED)
+            start_busy(t, page_program_time(), 0, "security ID lockout");  // assumed (UNCONFIRMED)
             return;
         case DUAL_PAGE_PROGRAM:
             hazard(t, "unsupported", 0, "dual-input page program (A2h) is not supported by emu's single-line SPI: ignored");

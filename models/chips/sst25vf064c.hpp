@@ -8,7 +8,10 @@
 //   a byte cannot happen on this bus.
 // - Program and erase take effect in the array at once; the array cannot be read while BUSY
 //   (only RDSR is accepted), so nobody can tell. BUSY is computed from the time: no kernel
-//   events at all.
+//   events at all. WEL stays 1 while BUSY and resets when the operation completes (RDSR reads
+//   03h with BP = 0, which SST's app-note Wait_Busy() polls for).
+// - EWSR arms only the instruction that follows it: any other instruction before the WRSR
+//   disarms it (the WRSR is then refused, no-wren, naming the instruction in between).
 // - Dual-I/O instructions (3Bh, BBh, A2h) are recognised, reported as not supported here, and
 //   ignored (emu's SPI has one data line each way).
 // - The RST#/HOLD# pin: HOLD# function only after EHLD (AAh); as RST# (the default function)
@@ -108,7 +111,11 @@ private:
     void hazard(const sc_core::sc_time& t, const std::string& code, std::uint32_t address, const std::string& what,
                 bool warning = true);
     bool writable(std::uint32_t from, std::uint32_t to, const sc_core::sc_time& t, const char* what);
-    void start_busy(const sc_core::sc_time& t, const sc_core::sc_time& duration);
+    // A program/erase starts: BUSY until t + duration, WEL reset when it ends; address and
+    // what name it in a power-lost-busy hazard.
+    void start_busy(const sc_core::sc_time& t, const sc_core::sc_time& duration, std::uint32_t address,
+                    const char* what);
+    void settle(const sc_core::sc_time& t);  // the operation ended by t: WEL reset
     void erase(std::uint32_t first, std::uint32_t size, const sc_core::sc_time& t);
     std::uint32_t address() const;  // bytes 1..3 of the instruction, MSB first
     bool pin_low(const Net* n) const { return n && n->level() == 0; }
@@ -125,7 +132,11 @@ private:
     std::vector<std::uint32_t> erase_counts_;
     std::array<std::uint8_t, 32> security_id_{};
     std::uint8_t sr_;               // BP, SEC, BPL, WEL (BUSY is computed)
-    bool ewsr_ = false;             // EWSR given: the next WRSR is allowed
+    bool ewsr_ = false;             // EWSR was the last instruction: a WRSR now is allowed
+    int ewsr_lost_to_ = -1;         // the instruction that disarmed EWSR before a WRSR (-1: none)
+    bool wel_until_busy_ends_ = false;  // WEL resets when BUSY ends
+    std::uint32_t busy_address_ = 0;    // what the BUSY operation is writing
+    const char* busy_what_ = "program or erase";
     bool hold_function_ = false;    // EHLD executed: the pin is HOLD#, not RST#
     sc_core::sc_time busy_until_;
 

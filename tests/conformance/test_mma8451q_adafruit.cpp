@@ -25,7 +25,7 @@ constexpr std::uint8_t kAddr = 0x1D;  // MMA8451_DEFAULT_ADDRESS (SA0 high)
 struct AdafruitMma8451 {
     emu::conformance::I2cHost& bus;
     int rst_polls = 0;  // how often begin() read CTRL_REG2 waiting for RST to clear
-    sc_time rst_written, rst_clear;  // after the RST write, after the poll loop
+    sc_time rst_written{}, rst_clear{};  // after the RST write, after the poll loop
 
     void writeRegister8(std::uint8_t reg, std::uint8_t value) { bus.busio_write(kAddr, {reg, value}); }
     // buffer[0] holds reg and is overwritten by the byte read; a failed transfer returns reg.

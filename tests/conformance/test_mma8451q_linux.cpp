@@ -7,6 +7,7 @@
 // auto-increment wrap). Replayed in our own code; correct use must raise no finding.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "test_mma8451q_host.hpp"

@@ -175,18 +175,15 @@ TEST_CASE("sst25 appnote: JEDEC and Read-ID, EWSR + WRSR unprotect, erase, page 
 }
 
 TEST_CASE("sst25 appnote: block protection through EWSR + WRSR, BPL lock with WP# high, WRDI") {
+    // Note: the driver's WREN_Check() (RDSR == 02h) and Wait_Busy() (RDSR == 03h) compare the
+    // whole status byte, so they only work with BP3..0 = 0: the app note unprotects before it
+    // programs, and so does this replay.
     Sst25Rig r;
     SstAppNote drv{r};
     drv.Flash_EWSR();
     drv.Flash_WRSR(0x1C);  // BP2..0 = 111: the upper half protected (datasheet block-protection table)
     CHECK(drv.Read_Status_Register() == 0x1C);
     CHECK(r.flash.protected_from() == Sst25vf064c::kSize / 2);
-    // Program below the protected area works.
-    drv.WREN();
-    REQUIRE(drv.WREN_Check());
-    drv.Page_Program(0x000100, {0x12, 0x34});
-    drv.Wait_Busy();
-    CHECK(drv.Read_Cont(0x000100, 2) == std::vector<std::uint8_t>{0x12, 0x34});
     // BPL = 1 with WP# not driven low: the status register stays writable.
     drv.Flash_EWSR();
     drv.Flash_WRSR(0x80 | 0x1C);
@@ -194,11 +191,18 @@ TEST_CASE("sst25 appnote: block protection through EWSR + WRSR, BPL lock with WP
     drv.Flash_EWSR();
     drv.Flash_WRSR(0x00);
     CHECK(drv.Read_Status_Register() == 0x00);
+    CHECK(r.flash.protected_from() == Sst25vf064c::kSize);
     // WREN then WRDI: WEL back to 0.
     drv.WREN();
-    CHECK(drv.Read_Status_Register() == 0x02);
+    REQUIRE(drv.WREN_Check());
     drv.WRDI();
     CHECK(drv.Read_Status_Register() == 0x00);
+    // Programs after unprotecting, with the driver's own checks.
+    drv.WREN();
+    REQUIRE(drv.WREN_Check());
+    drv.Page_Program(0x7FFF00, {0x12, 0x34});  // the top page: protected a moment ago
+    drv.Wait_Busy();
+    CHECK(drv.Read_Cont(0x7FFF00, 2) == std::vector<std::uint8_t>{0x12, 0x34});
     CHECK(r.misuse().empty());
     for (const auto& m : r.misuse()) MESSAGE(m);
 }

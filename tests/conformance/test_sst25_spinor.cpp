@@ -13,6 +13,7 @@
 // Correct use must raise no finding and read back what was written.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "test_sst25_host.hpp"

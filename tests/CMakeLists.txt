@@ -5,7 +5,10 @@ include(${doctest_DIR}/doctest.cmake)
 file(GLOB_RECURSE EMU_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # tests/host has its own binary: the PC side links no SystemC and builds in seconds.
 list(FILTER EMU_TEST_SOURCES EXCLUDE REGEX "/tests/host/")
+# tests/conformance adds its own sources to emu_tests (public drivers' access sequences).
+list(FILTER EMU_TEST_SOURCES EXCLUDE REGEX "/tests/conformance/")
 add_executable(emu_tests ${EMU_TEST_SOURCES})
+add_subdirectory(conformance)
 target_include_directories(emu_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(emu_tests PRIVATE emu_sim doctest::doctest)
 target_compile_definitions(emu_tests PRIVATE

@@ -21,7 +21,7 @@ constexpr std::uint8_t INT_SOURCES = 0x0F;  // I2C_MST_ERR_EN b3, IMU_RDY_EN b2,
 // INT_STATUS (polygon; linux calls b7 FIFO_OVFLW). Each source bit sits where its enable bit is.
 constexpr std::uint8_t ST_FIFO_FULL = 0x80, ST_I2C_MST_ERR = 0x08, ST_IMU_RDY = 0x04, ST_RAW_RDY = 0x01;
 // USER_CTRL (RM Register 61; polygon; linux).
-constexpr std::uint8_t UC_DMP_EN = 0x80, UC_AUX_IF_RST = 0x08, UC_DMP_RST = 0x04, UC_FIFO_RST = 0x02,
+constexpr std::uint8_t UC_DMP_EN = 0x80, UC_AUX_RD_LENG = 0x10, UC_AUX_IF_RST = 0x08, UC_DMP_RST = 0x04, UC_FIFO_RST = 0x02,
                        UC_GYRO_RST = 0x01;
 // PWR_MGM (RM Register 62; polygon; linux).
 constexpr std::uint8_t PM_H_RESET = 0x80, PM_SLEEP = 0x40, PM_CLK_SEL = 0x07;
@@ -33,6 +33,8 @@ constexpr std::uint8_t PM_H_RESET = 0x80, PM_SLEEP = 0x40, PM_CLK_SEL = 0x07;
 const std::vector<Imu3000::RegDef>& Imu3000::reg_table() {
     static const std::vector<RegDef> t = {
         {0x00, "WHO_AM_I", 0x68, 0x7E, "RM reg 0; linux CHIP_ID 0x68 mask 0x7E; ID R/W per ITG-3200 [F]"},
+        {0x01, "PRODUCT_ID", 0x00, 0x00, "linux MPU3050_PRODUCT_ID_REG, MPL MPUREG_PRODUCT_ID: read-only; "
+                                         "value Config::product_id (set by reset_registers)"},
         {0x0C, "X_OFFS_USRH", 0x00, 0xFF, "RM regs 12-17; polygon"},
         {0x0D, "X_OFFS_USRL", 0x00, 0xFF, "RM regs 12-17"},
         {0x0E, "Y_OFFS_USRH", 0x00, 0xFF, "RM regs 12-17"},
@@ -63,13 +65,13 @@ const std::vector<Imu3000::RegDef>& Imu3000::reg_table() {
         {0x28, "AUX_ZOUT_L", 0x00, 0x00, ""},
         {0x35, "DMP_CFG1", 0x00, 0xFF, "MPU-3050 [F]; DMP not modelled"},
         {0x36, "DMP_CFG2", 0x00, 0xFF, "MPU-3050 [F]; DMP not modelled"},
-        {0x37, "BANK_SEL", 0x00, 0xFF, "linux mpu3050 [F]; DMP memory not modelled"},
-        {0x38, "MEM_START_ADDR", 0x00, 0xFF, "linux mpu3050 [F]"},
-        {0x39, "MEM_R_W", 0x00, 0xFF, "linux mpu3050 [F]"},
+        {0x37, "BANK_SEL", 0x00, 0x3F, "linux mpu3050 / MPL mpu3050.h [F]: PRFTCH b5, CFG_USER_BANK b4, bank b3:0"},
+        {0x38, "MEM_START_ADDR", 0x00, 0xFF, "linux mpu3050 [F]: address in the bank, advances per MEM_R_W byte"},
+        {0x39, "MEM_R_W", 0x00, 0xFF, "linux mpu3050 [F]: memory data port (imu3000_mem.cpp), not stored"},
         {0x3A, "FIFO_COUNTH", 0x00, 0x00, "RM reg 58: count[9:8]"},
         {0x3B, "FIFO_COUNTL", 0x00, 0x00, "RM reg 59: count[7:0]"},
         {0x3C, "FIFO_R", 0x00, 0x00, "PS 10.14 Register 60: read only"},
-        {0x3D, "USER_CTRL", 0x00, 0xEF, "RM reg 61; b4 reserved"},
+        {0x3D, "USER_CTRL", 0x00, 0xFF, "RM reg 61; b4 AUX_RD_LENG per MPL mpu3050.h [F]"},
         {0x3E, "PWR_MGM", 0x00, 0xFF, "RM reg 62"},
     };
     return t;
@@ -119,6 +121,12 @@ void Imu3000::add_aux_target(I2cTarget& t) {
 void Imu3000::reset_registers(const sc_time& t) {
     regs_.fill(0);
     for (const auto& d : reg_table()) regs_[d.addr] = d.reset;
+    regs_[PRODUCT_ID] = cfg_.product_id;
+    // DMP RAM: zero after power-up and H_RESET (assumed; the MPL reloads the DMP image after
+    // every reset, so a driver cannot tell).
+    for (auto& bank : dmp_ram_) bank.fill(0);
+    mem_reported_ = 0;
+    mem_wrapped_ = false;
     fifo_.clear();
     fifo_last_ = 0;
     int_status_ = 0;
@@ -242,6 +250,8 @@ std::uint8_t Imu3000::read_live(std::uint8_t reg, const sc_time& t, bool side_ef
         if (count_latched_) n = count_latch_;
         if (side_effects) count_latched_ = false;
         v = static_cast<std::uint8_t>(n & 0xFF);
+    } else if (reg == MEM_R_W) {
+        v = mem_read(t, side_effects);
     } else if (reg == FIFO_R) {
         if (side_effects) {
             v = fifo_pop(t);
@@ -270,6 +280,7 @@ std::uint8_t Imu3000::read_live(std::uint8_t reg, const sc_time& t, bool side_ef
 std::uint8_t Imu3000::read_register(std::uint8_t reg, const sc_time& t) {
     advance(t);
     count_latched_ = false;  // a direct read is a transaction of its own: no H/L latch across calls
+    mem_reported_ = 0;
     const std::uint8_t v = read_live(reg, t, true);
     count_latched_ = false;
     reschedule();
@@ -283,6 +294,11 @@ std::uint8_t Imu3000::peek(std::uint8_t reg, const sc_time& t) {
 
 void Imu3000::write_register(std::uint8_t reg, std::uint8_t v, const sc_time& t) {
     advance(t);
+    if (reg == MEM_R_W) {
+        mem_write(v, t);  // a data port: the byte goes to DMP memory, not to a register
+        reschedule();
+        return;
+    }
     const RegDef* d = find_reg(reg);
     if (!d) {
         report(t, Severity::warning, "unmodelled-register",
@@ -318,11 +334,18 @@ void Imu3000::on_write(std::uint8_t reg, std::uint8_t old, std::uint8_t v, const
                 report(t, Severity::info, "unmodelled-feature",
                        "EXT_SYNC_SET != 0: the FSYNC pin is not modelled, the output LSBs are not replaced");
             const double before = tint_s_;
+            // A new DLPF_CFG: the filter restarts from the current input instead of running
+            // the old state through new coefficients (which made a constant 30 deg/s dip to
+            // 26 deg/s for 18 ms). The silicon's behaviour is not documented: a simplification
+            // (docs/model-status.md).
+            if ((v ^ old) & 0x07) primed_ = false;
             design_filter();
             if (1.0 / internal_rate_hz() != before) restart_grid(t);
             break;
         }
         case INT_CFG: update_pin(t); break;
+        case BANK_SEL:
+        case MEM_START_ADDR: mem_wrapped_ = false; break;  // a new memory address
         case AUX_SLV_ADDR:
             if ((v & 0x80) && !(old & 0x80))
                 report(t, Severity::info, "unmodelled-feature", "CLKOUT_EN: the CLKOUT pin is not modelled");
@@ -340,8 +363,11 @@ void Imu3000::on_write(std::uint8_t reg, std::uint8_t old, std::uint8_t v, const
             if ((v & (UC_DMP_EN | UC_DMP_RST)) && (v & (UC_DMP_EN | UC_DMP_RST)) != (old & (UC_DMP_EN | UC_DMP_RST)))
                 report(t, Severity::warning, "unmodelled-feature",
                        "USER_CTRL DMP_EN/DMP_RST: the DMP is not modelled; no DMP output will appear");
+            if ((v & UC_AUX_RD_LENG) && !(old & UC_AUX_RD_LENG))
+                report(t, Severity::info, "unmodelled-feature",
+                       "USER_CTRL.AUX_RD_LENG: stored; the aux burst length stays 6 bytes");
             // The reset bits are strobes and read back 0 (linux sets them with update_bits each time).
-            regs_[USER_CTRL] = static_cast<std::uint8_t>(v & 0xE0);
+            regs_[USER_CTRL] = static_cast<std::uint8_t>(v & 0xF0);
             break;
         }
         case PWR_MGM: {
@@ -374,7 +400,7 @@ void Imu3000::on_write(std::uint8_t reg, std::uint8_t old, std::uint8_t v, const
             break;
         }
         default:
-            if (reg >= DMP_CFG1 && reg <= MEM_R_W)
+            if (reg == DMP_CFG1 || reg == DMP_CFG2)
                 report(t, Severity::info, "unmodelled-feature",
                        fmt::format("write to DMP register 0x{:02X}: stored, the DMP is not modelled", reg));
             break;
@@ -384,11 +410,14 @@ void Imu3000::on_write(std::uint8_t reg, std::uint8_t old, std::uint8_t v, const
 // ---- host-bus I2C target ------------------------------------------------------------------
 // Register protocol (RM/PS "I2C communications protocol", the same as ITG-3200): address+W,
 // register, data... with auto-increment; address+W, register, repeated START, address+R, data...
-// FIFO_R does not advance the pointer (PS 10.14).
+// FIFO_R does not advance the pointer (PS 10.14), nor does MEM_R_W, the memory data port (linux
+// mpu3050_read_mem and the MPL's mpu_memory_read burst at 0x39; mlsl.c inv_serial_read refuses
+// register reads at FIFO_R_W and MEM_R_W because they are ports).
 
 void Imu3000::i2c_start(const sc_time& t) {
     if (fifo_read_in_txn_) check_leave_one_word(t);
     fifo_read_in_txn_ = false;
+    mem_reported_ = 0;
     expect_reg_ = false;
     reading_ = false;
 }
@@ -410,7 +439,7 @@ bool Imu3000::i2c_write(std::uint8_t byte, const sc_time& t) {
         return true;
     }
     write_register(ptr_, byte, t);
-    if (ptr_ != FIFO_R) ++ptr_;
+    if (ptr_ != FIFO_R && ptr_ != MEM_R_W) ++ptr_;
     return true;
 }
 
@@ -426,7 +455,7 @@ std::uint8_t Imu3000::i2c_read(const sc_time& t) {
     } else {
         v = read_live(ptr_, t, true);
     }
-    if (ptr_ != FIFO_R) ++ptr_;
+    if (ptr_ != FIFO_R && ptr_ != MEM_R_W) ++ptr_;
     reschedule();
     return v;
 }
@@ -436,6 +465,7 @@ void Imu3000::i2c_master_ack(bool, const sc_time&) {}
 void Imu3000::i2c_stop(const sc_time& t) {
     if (fifo_read_in_txn_) check_leave_one_word(t);
     fifo_read_in_txn_ = false;
+    mem_reported_ = 0;
     expect_reg_ = false;
     reading_ = false;
 }

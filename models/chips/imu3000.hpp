@@ -4,13 +4,16 @@
 // real I2cBus (the aux bus), and the driver of the INT net.
 //
 // Notes (what this model simplifies or leaves out):
-// - The DMP (DMP_EN, DMP_CFG1/2, BANK_SEL, MEM_START_ADDR, MEM_R_W) is not modelled: the
-//   registers read back, touching them or setting DMP_EN is reported (unmodelled-feature).
+// - The DMP processor (DMP_EN, DMP_RST, DMP_CFG1/2) is not modelled: the registers read back,
+//   touching them or setting DMP_EN is reported (unmodelled-feature). Its memory is: BANK_SEL /
+//   MEM_START_ADDR / MEM_R_W reach four 256-byte RAM banks and the OTP bank (imu3000_mem.cpp).
 // - DLPF: a 2nd-order Butterworth low-pass at the internal rate whose -3 dB point is the
 //   datasheet bandwidth (imu3000_signal.cpp says why); its group delay is not the part's.
 //   DLPF_CFG 7 ("2100 Hz, no LPF") is modelled as 8 kHz internal rate, no filter.
 // - The filter starts primed (in steady state on its first input), so no start-up transient;
-//   the datasheet's "up to 50 ms after writing DLPF_FS" start-up time is not modelled.
+//   the datasheet's "up to 50 ms after writing DLPF_FS" start-up time is not modelled. A write
+//   that changes DLPF_CFG re-primes it on the next input (the silicon's behaviour is not
+//   documented; docs/model-status.md).
 // - Error model, per internal tick, before the DLPF (docs/research/sensor-errors.md): a 3x3
 //   mounting/axis misalignment matrix, per-axis scale factor, bias = constant + first-order
 //   Gauss-Markov in-run instability + rate random walk, white noise of a given density. The
@@ -62,7 +65,7 @@ constexpr std::uint8_t WHO_AM_I = 0x00, PRODUCT_ID = 0x01;
 constexpr std::uint8_t X_OFFS_USRH = 0x0C, FIFO_EN = 0x12, AUX_VDDIO = 0x13, AUX_SLV_ADDR = 0x14;
 constexpr std::uint8_t SMPLRT_DIV = 0x15, DLPF_FS = 0x16, INT_CFG = 0x17, AUX_BURST_ADDR = 0x18;
 constexpr std::uint8_t INT_STATUS = 0x1A, TEMP_OUT_H = 0x1B, GYRO_XOUT_H = 0x1D, AUX_XOUT_H = 0x23;
-constexpr std::uint8_t DMP_CFG1 = 0x35, MEM_R_W = 0x39;
+constexpr std::uint8_t DMP_CFG1 = 0x35, DMP_CFG2 = 0x36, BANK_SEL = 0x37, MEM_START_ADDR = 0x38, MEM_R_W = 0x39;
 constexpr std::uint8_t FIFO_COUNTH = 0x3A, FIFO_COUNTL = 0x3B, FIFO_R = 0x3C, USER_CTRL = 0x3D;
 constexpr std::uint8_t PWR_MGM = 0x3E;
 }  // namespace imu3000_reg
@@ -116,6 +119,15 @@ public:
         double aux_clock_hz = 400e3;               // aux bus SCL (UNCONFIRMED; fast mode assumed)
         FifoOverflow fifo_overflow = FifoOverflow::overwrite_oldest;
         double int_pulse_s = 50e-6;                // LATCH_INT_EN = 0 pulse width (ITG-3200 [F])
+        // PRODUCT_ID (0x01), read-only: part number b7:4, version b3:0 as the Linux probe
+        // prints it. The IMU-3000's value is not published; 0x6E is what an MPU-3050 (same
+        // register block) read in a public Linux boot log ("part no: 6, version: 14") [A].
+        std::uint8_t product_id = 0x6E;
+        // OTP bank 0, bytes 0-7 (MEM_R_W with BANK_SEL = 4): the device-unique word Linux
+        // mpu3050_hw_init() decodes little-endian as die ID b12:0, wafer b17:13, A lot b33:18,
+        // W lot b45:34, WP b49:47, rev ID b55:50 (the MPL's silicon revision: byte 6 >> 2).
+        // Default: the fields of that same MPU-3050 log (rev ID 0x1A = 26, the MPL's B6).
+        std::array<std::uint8_t, 8> otp{0xA1, 0x45, 0x02, 0x00, 0x88, 0x99, 0x69, 0x00};
     };
 
     // A transaction the aux master made, for tests and traces.
@@ -236,6 +248,13 @@ private:
     void fifo_reset();
     void check_leave_one_word(const sc_core::sc_time& t);
 
+    // DMP memory behind MEM_R_W (imu3000_mem.cpp).
+    std::uint8_t mem_read(const sc_core::sc_time& t, bool side_effects);
+    void mem_write(std::uint8_t b, const sc_core::sc_time& t);
+    void mem_advance(const sc_core::sc_time& t);
+    void mem_check_wrap(const sc_core::sc_time& t);
+    void mem_report_once(unsigned bit, const sc_core::sc_time& t, const std::string& code, const std::string& msg);
+
     // Aux master (imu3000_aux.cpp).
     void aux_burst(const sc_core::sc_time& t0);
     void aux_commit(const sc_core::sc_time& upto);
@@ -293,6 +312,13 @@ private:
     std::array<std::int16_t, 3> gyro_out_{};
     std::int16_t temp_out_ = 0;
     std::array<std::uint8_t, 6> aux_out_{};
+
+    // DMP memory: RAM banks 0-3 of 256 bytes (linux MPU3050_MEM_RAM_BANK_0..3; MPL
+    // MPU_MEM_BANK_SIZE 256). The OTP bank (4) is Config::otp. mem_reported_: the findings
+    // already made in this transaction (one per kind per burst).
+    std::array<std::array<std::uint8_t, 256>, 4> dmp_ram_{};
+    unsigned mem_reported_ = 0;
+    bool mem_wrapped_ = false;  // the address passed 0xFF since BANK_SEL/MEM_START_ADDR was written
 
     // FIFO.
     std::deque<std::uint8_t> fifo_;

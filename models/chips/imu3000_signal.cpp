@@ -158,15 +158,20 @@ void Imu3000::internal_tick(const sc_time& tk) {
 }
 
 std::int16_t Imu3000::gyro_counts(int a) const {
-    const double sens = kSensitivity[(regs_[DLPF_FS] >> 3) & 0x03];
-    // Saturation at full scale (the 16-bit ADC range), then quantisation.
+    const int fs_sel = (regs_[DLPF_FS] >> 3) & 0x03;
+    const double sens = kSensitivity[fs_sel];
+    // Saturation at full scale (the 16-bit ADC range).
     const double c = std::clamp(y_[a] * sens, -32768.0, 32767.0);
-    long q = std::lround(c);
-    // User offsets: "subtracted from the gyro sensor values before going into the sensor
-    // registers" (register description of this family, registers 27-34 [F]); in output LSB
-    // (assumed; UNCONFIRMED whether the unit follows FS_SEL).
+    // User offsets X/Y/Z_OFFS_USR (RM section 3.2, registers 12 to 17): 16-bit two's complement,
+    // ADDED to the rate before the data registers, one offset LSB = 1/32.8 deg/s whatever
+    // FS_SEL, i.e. 4 / 2^FS_SEL output counts. The register map's wording of this family says
+    // "subtracted" (ITG-3050 RM), but the drivers that use it add: the InvenSense MPL
+    // (inv_set_offset: bias = -offset * 2000 / 65536 deg/s) and the Arduino MPU3050lib
+    // Calibrate example (offset = -mean / 4 at +-250 deg/s); the MPU-9250 RM gives the unit
+    // formula "OffsetLSB = X_OFFS_USR * 4 / 2^FS_SEL" (imu3000-facts.md item 10). Applied
+    // after the ADC's saturation, before quantisation and the register's 16-bit limit.
     const auto offs = static_cast<std::int16_t>((regs_[X_OFFS_USRH + 2 * a] << 8) | regs_[X_OFFS_USRH + 2 * a + 1]);
-    q -= offs;
+    const long q = std::lround(c + offs * 4.0 / static_cast<double>(1 << fs_sel));
     return static_cast<std::int16_t>(std::clamp(q, -32768L, 32767L));
 }
 

@@ -201,7 +201,8 @@ TEST_CASE("imu3000: FS_SEL sensitivities, saturation, user offsets and temperatu
             // 35 C -> -13200 (linux: T = (raw + 23000) / 280)
             CHECK(word(g.peek(0x1B, t), g.peek(0x1C, t)) == -13200);
         }
-        // User offsets are subtracted from the output (FS_SEL 0).
+        // User offsets are added to the output, one offset LSB = 1/32.8 deg/s whatever FS_SEL:
+        // 4 output counts at FS_SEL 0 (4 / 2^FS_SEL; MPL inv_set_offset, imu3000-facts.md 10).
         g.write_register(DLPF_FS, 0x03, h.now());
         g.write_register(X_OFFS_USRH, 0x00, h.now());
         g.write_register(X_OFFS_USRH + 1, 100, h.now());
@@ -209,8 +210,15 @@ TEST_CASE("imu3000: FS_SEL sensitivities, saturation, user offsets and temperatu
         g.write_register(X_OFFS_USRH + 3, 0x9C, h.now());
         h.wait_for(20, SC_MS);
         const sc_time t = h.now();
-        CHECK(word(g.peek(0x1D, t), g.peek(0x1E, t)) == 13100 - 100);
-        CHECK(word(g.peek(0x1F, t), g.peek(0x20, t)) == -6550 + 100);
+        CHECK(word(g.peek(0x1D, t), g.peek(0x1E, t)) == 13100 + 400);
+        CHECK(word(g.peek(0x1F, t), g.peek(0x20, t)) == -6550 - 400);
+        // The same offsets at FS_SEL 2 (32.8 LSB per deg/s): one count per offset LSB.
+        g.write_register(DLPF_FS, 0x13, h.now());
+        h.wait_for(20, SC_MS);
+        CHECK(word(g.peek(0x1D, h.now()), g.peek(0x1E, h.now())) == 3280 + 100);
+        CHECK(word(g.peek(0x1F, h.now()), g.peek(0x20, h.now())) == -1640 - 100);
+        g.write_register(DLPF_FS, 0x03, h.now());
+        h.wait_for(20, SC_MS);
         // Standby Y: holds its last value while the stimulus changes nothing here, but so does X;
         // the check is that STBY_YG does not stop the other axes.
         g.write_register(PWR_MGM, 0x10, h.now());
@@ -218,7 +226,7 @@ TEST_CASE("imu3000: FS_SEL sensitivities, saturation, user offsets and temperatu
         g.write_register(X_OFFS_USRH + 3, 0, h.now());
         h.wait_for(20, SC_MS);
         CHECK(word(g.peek(0x1D, h.now()), g.peek(0x1E, h.now())) == 13100);
-        CHECK(word(g.peek(0x1F, h.now()), g.peek(0x20, h.now())) == -6550 + 100);  // frozen
+        CHECK(word(g.peek(0x1F, h.now()), g.peek(0x20, h.now())) == -6550 - 400);  // frozen
     });
 }
 
@@ -584,5 +592,115 @@ TEST_CASE("imu3000: same seed gives the same bytes, another seed other bytes") {
         CHECK(mean == doctest::Approx(0.0).epsilon(0.1).scale(1.0));
         CHECK(rms > 0.12);
         CHECK(rms < 0.32);
+    });
+}
+
+// MEM_R_W (0x39) is a data port like FIFO_R: a burst stays at 0x39 and walks the DMP memory
+// address inside the bank BANK_SEL selects (linux mpu3050_read_mem: BANK_SEL, MEM_START_ADDR,
+// bulk read at MEM_R_W; InvenSense mlsl.c inv_serial_read_mem refuses to cross a 256-byte bank).
+TEST_CASE("imu3000: MEM_R_W is a fixed-address port into the DMP memory banks and the OTP") {
+    emu::test::McuHarness h;
+    auto stim = constant_rate(10.0, -20.0, 30.0);
+    emu::I2cBus bus("i2c", h.diag);
+    Imu3000 g("gyro", h.diag, stim, quiet());
+    bus.add_target(&g);
+    Host host{bus, sc_time(2.5, SC_US), SC_ZERO_TIME};
+    h.run([&] {
+        host.write(0x68, DLPF_FS, {0x03});
+        host.write(0x68, SMPLRT_DIV, {9});
+        host.write(0x68, FIFO_EN, {0xF1});  // TEMP + GYRO + FOOTER: 10 bytes a sample
+        host.write(0x68, USER_CTRL, {UC_FIFO_EN | UC_FIFO_RST});
+        const sc_time t0 = h.now();
+        h.wait_until(t0 + sc_time(25, SC_MS));  // 2 samples
+        REQUIRE(g.fifo_count(h.now()) == 20);
+        // Linux hw_init's OTP read: 8 bytes of OTP bank 0 (PRFTCH | USER_BANK | 4).
+        host.write(0x68, 0x37, {0x34});
+        host.write(0x68, 0x38, {0x00});
+        const auto otp = host.read(0x68, MEM_R_W, 8);
+        REQUIRE(otp.size() == 8);
+        for (int i = 0; i < 8; ++i) CHECK(otp[i] == g.config().otp[i]);
+        CHECK(g.fifo_count(h.now()) == 20);  // no byte popped from FIFO_R
+        CHECK(h.diag.findings().empty());
+        // A write burst lands in RAM bank 1 from address 0x10, not in FIFO_COUNT/FIFO_R/USER_CTRL.
+        std::vector<std::uint8_t> data;
+        for (int i = 0; i < 12; ++i) data.push_back(static_cast<std::uint8_t>(0xA0 + i));
+        host.write(0x68, 0x37, {0x01});
+        host.write(0x68, 0x38, {0x10});
+        host.write(0x68, MEM_R_W, data);
+        CHECK(h.diag.findings().empty());
+        CHECK(g.peek(USER_CTRL, h.now()) == UC_FIFO_EN);
+        CHECK(g.peek(0x38, h.now()) == 0x10 + 12);  // the running address (assumed readable)
+        host.write(0x68, 0x38, {0x10});
+        auto back = host.read(0x68, MEM_R_W, 12);
+        CHECK(back == data);
+        // Bank 0 is separate memory.
+        host.write(0x68, 0x37, {0x00});
+        host.write(0x68, 0x38, {0x10});
+        CHECK(host.read(0x68, MEM_R_W, 1)[0] == 0x00);
+        // Crossing the end of a bank wraps inside it, and is reported (the MPL refuses it).
+        host.write(0x68, 0x37, {0x02});
+        host.write(0x68, 0x38, {0xFE});
+        host.write(0x68, MEM_R_W, {1, 2, 3, 4});
+        CHECK(h.diag.count("gyro", "mem-bank-wrap") == 1);
+        host.write(0x68, 0x38, {0x00});
+        back = host.read(0x68, MEM_R_W, 2);
+        CHECK(back == std::vector<std::uint8_t>{3, 4});
+        // The OTP is read-only; banks past 4 are not modelled: both reported.
+        host.write(0x68, 0x37, {0x34});
+        host.write(0x68, 0x38, {0x00});
+        host.write(0x68, MEM_R_W, {0x55});
+        CHECK(h.diag.count("gyro", "otp-write") == 1);
+        host.write(0x68, 0x38, {0x00});
+        CHECK(host.read(0x68, MEM_R_W, 1)[0] == g.config().otp[0]);  // unchanged
+        host.write(0x68, 0x37, {0x09});
+        (void)host.read(0x68, MEM_R_W, 1);
+        CHECK(h.diag.count("gyro", "mem-bank-unmodelled") == 1);
+        CHECK(g.fifo_count(h.now()) >= 20);
+        CHECK(h.diag.errors() == 0);
+    });
+}
+
+// PRODUCT_ID (0x01): read-only, the part/revision byte the Linux probe prints (val >> 4, val &
+// 0xF). The IMU-3000's value is not published: Config::product_id (imu3000-facts.md item 38).
+TEST_CASE("imu3000: PRODUCT_ID reads the configured value and is read-only") {
+    emu::test::McuHarness h;
+    auto stim = constant_rate(0, 0, 0);
+    Imu3000::Config c = quiet();
+    c.product_id = 0x3E;
+    Imu3000 g("gyro", h.diag, stim, c);
+    h.run([&] {
+        CHECK(g.read_register(PRODUCT_ID, h.now()) == 0x3E);
+        CHECK(h.diag.findings().empty());
+        g.write_register(PRODUCT_ID, 0x00, h.now());
+        CHECK(h.diag.count("gyro", "read-only-write") == 1);
+        CHECK(g.peek(PRODUCT_ID, h.now()) == 0x3E);
+        g.write_register(PWR_MGM, 0x80, h.now());  // H_RESET keeps it
+        CHECK(g.peek(PRODUCT_ID, h.now()) == 0x3E);
+    });
+}
+
+// DLPF_CFG written while running (the Arduino MPU3050lib setLowPassFilterBw(), Linux
+// start_sampling): the filter is reinitialised to the current input (a simplification: the
+// datasheet does not say what the filter does; docs/model-status.md), so a constant rate reads
+// the same before and after; no transient from the old filter state with new coefficients.
+TEST_CASE("imu3000: changing DLPF_CFG while running does not disturb a constant rate") {
+    emu::test::McuHarness h;
+    auto stim = constant_rate(30.0, -30.0, 0.0);
+    Imu3000 g("gyro", h.diag, stim, quiet());
+    h.run([&] {
+        g.write_register(DLPF_FS, 0x03, h.now());  // 42 Hz at 1 kHz, FS 250
+        h.wait_for(100, SC_MS);
+        const std::int16_t want = static_cast<std::int16_t>(std::lround(30.0 * 131.0));
+        CHECK(word(g.peek(0x1D, h.now()), g.peek(0x1E, h.now())) == want);
+        for (std::uint8_t cfg : {0x01, 0x06, 0x04, 0x00, 0x02}) {
+            g.write_register(DLPF_FS, cfg, h.now());
+            int worst = 0;
+            for (int i = 0; i < 40; ++i) {  // 40 samples after the change
+                const sc_time t = g.next_sample_after(h.now());
+                h.wait_until(t);
+                worst = std::max(worst, std::abs(word(g.peek(0x1D, t), g.peek(0x1E, t)) - want));
+            }
+            CHECK_MESSAGE(worst <= 1, "DLPF_CFG " << int(cfg) << ": off by " << worst << " counts");
+        }
     });
 }

@@ -704,3 +704,24 @@ TEST_CASE("imu3000: changing DLPF_CFG while running does not disturb a constant 
         }
     });
 }
+
+// USER_CTRL b4 is AUX_RD_LENG on this register block (MPL mpu3050.h BIT_AUX_RD_LENG 0x10; the
+// MPL clears it with a read-modify-write): a writable bit, stored, not "reserved". Its effect
+// (the aux burst length) is not modelled, which is said once at info level.
+TEST_CASE("imu3000: USER_CTRL.AUX_RD_LENG is a stored bit, not a reserved one") {
+    emu::test::McuHarness h;
+    auto stim = constant_rate(0, 0, 0);
+    Imu3000 g("gyro", h.diag, stim, quiet());
+    h.run([&] {
+        g.write_register(USER_CTRL, 0x10 | UC_FIFO_EN, h.now());
+        CHECK(h.diag.count("gyro", "read-only-bits") == 0);
+        CHECK(h.diag.count("gyro", "unmodelled-feature") == 1);
+        CHECK(g.peek(USER_CTRL, h.now()) == (0x10 | UC_FIFO_EN));
+        // The MPL's mpu_set_slave(): read, clear AUX_RD_LENG, write back.
+        const std::uint8_t v = g.read_register(USER_CTRL, h.now());
+        g.write_register(USER_CTRL, static_cast<std::uint8_t>(v & ~0x10), h.now());
+        CHECK(g.peek(USER_CTRL, h.now()) == UC_FIFO_EN);
+        CHECK(h.diag.errors() == 0);
+        CHECK(h.diag.findings().size() == 1);
+    });
+}

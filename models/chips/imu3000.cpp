@@ -1,6 +1,6 @@
 // IMU-3000 register file, host-bus I2C target and interrupt logic. The timing generator and
-// signal chain are in imu3000_signal.cpp, the FIFO in imu3000_fifo.cpp, the aux master and the
-// pass-through in imu3000_aux.cpp. Sources are cited per item; "RM" is RM-IMU-3000A-00 rev 1.1,
+// signal chain are in imu3000_signal.cpp, the FIFO in imu3000_fifo.cpp, the DMP memory behind
+// MEM_R_W in imu3000_mem.cpp, the aux master and the pass-through in imu3000_aux.cpp. Sources are cited per item; "RM" is RM-IMU-3000A-00 rev 1.1,
 // "PS" PS-IMU-3000A-00-01.1, "linux" drivers/iio/gyro/mpu3050-core.c, "polygon" the
 // polygon/imu3000 imu3000.h header, [F] a fact of a sibling part (ITG-3200, MPU-3050).
 #include "imu3000.hpp"

@@ -29,6 +29,35 @@ std::uint64_t overlap_bytes(const FirmwareRegions& r) {
     return hi > lo ? hi - lo : 0;
 }
 
+namespace {
+
+// The bytes of the step starting at `at` (a gap record, or a tick record and its samples that
+// fit before `limit`), 0 if there is none there.
+std::uint32_t step_bytes(const std::vector<std::uint8_t>& img, std::uint32_t at, std::uint32_t limit) {
+    if (at + 6 > limit || at + 6 > img.size()) return 0;
+    if (host::parse_gap_record(&img[at])) return 6;
+    const auto rec = host::parse_tick_record(&img[at]);
+    if (!rec || at + 6u * (1 + rec->count) > limit) return 0;
+    return 6u * (1 + rec->count);
+}
+
+// After damage at `from` - 1: where the log goes on, by the rule the firmware's own start-up
+// scan follows (flash_log.c, resync): the next step the record after it confirms (a step, an
+// erased record or the region's end), unless a page boundary that reads erased comes first
+// (then that is the end).
+std::uint32_t resync(const std::vector<std::uint8_t>& img, std::uint32_t from, std::uint32_t limit) {
+    for (std::uint32_t p = from; p + 6 <= limit && p + 6 <= img.size(); ++p) {
+        if (p % host::kFlashPage == 0 && host::erased_record(&img[p])) return p;
+        const std::uint32_t n = step_bytes(img, p, limit);
+        if (!n) continue;
+        const std::uint32_t q = p + n;
+        if (q + 6 > limit || q + 6 > img.size() || host::erased_record(&img[q]) || step_bytes(img, q, limit)) return p;
+    }
+    return limit;
+}
+
+}  // namespace
+
 RegionLayout read_region(const std::vector<std::uint8_t>& img, std::uint32_t start, std::uint32_t limit) {
     RegionLayout r;
     r.start = r.end = start;
@@ -39,7 +68,7 @@ RegionLayout read_region(const std::vector<std::uint8_t>& img, std::uint32_t sta
     while (at + 6 <= limit && at + 6 <= img.size()) {
         const std::uint8_t* b = &img[at];
         if (host::erased_record(b)) break;  // erased: the end
-        if (b[0] == 0xA6 && ((b[0] + b[1] + b[2] + b[3] + b[4] + b[5]) & 0xFF) == 0) {  // a gap record
+        if (host::parse_gap_record(b)) {  // time not recorded (docs/formats.md)
             ++r.gap_records;
             r.straddling += straddles(at) ? 1 : 0;
             at += 6;
@@ -47,16 +76,13 @@ RegionLayout read_region(const std::vector<std::uint8_t>& img, std::uint32_t sta
             continue;
         }
         const auto rec = host::parse_tick_record(b);
-        if (!rec) {  // a tick position that is not a tick record
+        if (!rec || at + 6u * (1 + rec->count) > limit) {  // damage (a power loss): go on past it
             r.damaged = true;
-            break;
+            at = resync(img, at + 1, limit);
+            continue;
         }
         const std::uint32_t n = rec->count;
         if (rec->lost) ++r.overflow_ticks;
-        if (at + 6u * (1 + n) > limit) {
-            r.damaged = true;
-            break;
-        }
         for (std::uint32_t k = 0; k <= n; ++k) r.straddling += straddles(at + 6 * k) ? 1 : 0;
         ++r.ticks;
         r.records += n;

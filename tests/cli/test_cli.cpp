@@ -287,10 +287,12 @@ TEST_CASE("cli: walk.yaml's PC side decodes every tick, finds the clock offset a
     // The seed_board clocks: +10 % / -10 % of 100 Hz, estimated from the counts per tick.
     CHECK(s["pc"]["accel_rate_hz"].get<double>() == doctest::Approx(110.0).epsilon(0.001));
     CHECK(s["pc"]["gyro_rate_hz"].get<double>() == doctest::Approx(90.0).epsilon(0.001));
-    // walk.yaml's `r` at 0.5 s restarts Timer1, so decoded time 0 is about 0.1 s after the
-    // truth's; the rate correlation finds it.
+    // walk.yaml's `r` at 0.5 s restarts Timer1; its gap record (formats.md) holds the 0.1 s
+    // it cut off, so what the rate correlation finds left is the ISR's few ms.
     CHECK(s["pc"]["time_offset_from"] == "gyro correlation");
-    CHECK(s["pc"]["time_offset_s"].get<double>() == doctest::Approx(0.1).epsilon(0.05));
+    CHECK(std::abs(s["pc"]["time_offset_s"].get<double>()) < 0.01);
+    REQUIRE(s["pc"]["gaps"].size() == 1);
+    CHECK(s["pc"]["gaps"][0]["length_s"].get<double>() == doctest::Approx(0.1).epsilon(0.05));
     CHECK(s["orientation"]["filter"] == "gekf");
     CHECK(s["orientation"]["inclination_rmse_deg"].get<double>() < 2.0);
     CHECK(s["orientation"]["inclination_rmse_deg"].get<double>() > 0.0);

@@ -3,7 +3,8 @@
 # named "conformance/<case>". Every test_*.cpp here is picked up: files for each chip are named
 # test_<chip>_*.cpp, so helpers working on different chips add files, not lines.
 file(GLOB EMU_CONFORMANCE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-add_executable(emu_conformance_tests ${PROJECT_SOURCE_DIR}/tests/main.cpp ${EMU_CONFORMANCE_SOURCES})
+add_executable(emu_conformance_tests ${PROJECT_SOURCE_DIR}/tests/main.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/mcu_harness.cpp ${EMU_CONFORMANCE_SOURCES})
 target_include_directories(emu_conformance_tests PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(emu_conformance_tests PRIVATE emu_sim doctest::doctest)
 doctest_discover_tests(emu_conformance_tests TEST_PREFIX "conformance/"

@@ -5,6 +5,8 @@
 #include <doctest/doctest.h>
 
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 #include "test_decode_builder.hpp"
 #include "tools/host/log_decode.hpp"
@@ -68,34 +70,46 @@ TEST_CASE("decode: a hand-made flash image gives its ticks, samples and offsets 
 }
 
 TEST_CASE("decode: the example dump of docs/formats.md") {
-    // Gyro region from 0x000000 and accelerometer region from 0x400001 as printed there, each
-    // tick 1 completed with 10 samples of our own, then erased.
-    Bytes g = hex("a500 0000 0a51 0041 047e 0008 00ad 0547 ffe9 0154 053a ffec 01ac 0547 ffe5 0232"
-                  "0529 ffd4 0288 04f0 ffeb 02fa 0529 ffcc 0371 050a ff99 03d1 0512 ffd5 045e 0529"
-                  "ffec a500 0001 0a50");
-    Bytes a = hex("a5 0000 0009 52ff fcff e040 0800 0000 1040 04ff dcff e840 00ff f0ff f440 58ff"
-                  "f800 343f fcff e8ff d040 1cff f800 003f f800 0800 3040 2400 10ff ec3f cca5 0000"
-                  "010a 50");
-    CHECK(g.size() == 0x48);
-    CHECK(a.size() == 0x40003D + 6 - 0x400001);
-    for (int k = 0; k < 10; ++k) {
-        put_words(g, gyro_words(1, k));
-        put_words(a, accel_words(1, k));
+    // The example there is generated from a real run (tests/app/test_formats_example.cpp); its
+    // xxd dumps, read back here and decoded, must give what its listing says: ticks 0 and 1, a
+    // gap record of 13 695 counts, tick 2 - in both regions.
+    std::ifstream in(std::string(EMU_SOURCE_DIR) + "/docs/formats.md");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string doc = ss.str();
+    Bytes image(kFlashSize, 0xFF);
+    std::size_t lines = 0;
+    for (std::size_t p = doc.find("<!-- BEGIN example"); p != std::string::npos && p < doc.find("<!-- END example");) {
+        const std::size_t e = doc.find('\n', p);
+        const std::string line = doc.substr(p, e - p);
+        p = e + 1;
+        if (line.size() < 10 || line[8] != ':') continue;  // "00000000: a500 0000 ..."
+        const std::uint32_t at = static_cast<std::uint32_t>(std::stoul(line.substr(0, 8), nullptr, 16));
+        for (std::size_t k = 0; k < 16; ++k) {  // 8 groups of 4 hex digits at columns 10, 15, ...
+            const std::size_t c = 10 + (k / 2) * 5 + (k % 2) * 2;
+            if (c + 2 > line.size() || line[c] == ' ') continue;  // bytes outside the dump
+            image[at + k] = static_cast<std::uint8_t>(std::stoul(line.substr(c, 2), nullptr, 16));
+        }
+        ++lines;
     }
-    const DecodedLog log = decode_flash(flash_image(g, a));
-    CHECK(log.clean());
-    REQUIRE(log.gyro.ticks.size() == 2);
-    REQUIRE(log.accel.ticks.size() == 2);
+    REQUIRE(lines > 10);
+    const DecodedLog log = decode_flash(image);
+    for (const auto* s : {&log.gyro, &log.accel}) {
+        REQUIRE(s->ticks.size() == 3);
+        CHECK(s->ticks[0].tick == 0);
+        CHECK(s->ticks[2].tick == 2);
+        CHECK(s->lost_ticks.empty());
+    }
+    CHECK(log.gyro.ticks[1].offset == 0x42);
     CHECK(log.gyro.ticks[0].samples.size() == 10);
-    CHECK(log.gyro.ticks[1].offset == 0x42);  // "tick 1 at 0x42"
-    CHECK(log.gyro.ticks[0].samples[0] == Words{0x0041, 0x047E, 0x0008});
-    CHECK(log.gyro.ticks[0].samples[1] == Words{0x00AD, 0x0547, static_cast<std::int16_t>(0xFFE9)});
-    CHECK(log.gyro.ticks[0].samples[9] == Words{0x045E, 0x0529, static_cast<std::int16_t>(0xFFEC)});
     CHECK(log.accel.ticks[0].samples.size() == 9);
-    CHECK(log.accel.ticks[1].offset == 0x40003D);  // "tick 1 at 0x40003D"
-    CHECK(log.accel.ticks[0].samples[0] ==
-          Words{static_cast<std::int16_t>(0xFFFC), static_cast<std::int16_t>(0xFFE0), 0x4008});  // Z ~ +1 g
-    CHECK(log.accel.ticks[0].samples[8] == Words{0x0010, static_cast<std::int16_t>(0xFFEC), 0x3FCC});
+    CHECK(log.accel.ticks[1].offset == 0x40003D);
+    REQUIRE(log.gaps.size() == 1);
+    CHECK(log.gaps[0].before_tick == 2);
+    CHECK(log.gaps[0].length_counts == std::optional<std::uint32_t>(13695));
+    CHECK(log.damaged.empty());
+    // Tick 2 comes (2 + 1) periods + the gap after Timer1's start.
+    CHECK(log.tick_time_s(2) == doctest::Approx(3 * kTickPeriod_s + 13695 / 32768.0));
 }
 
 TEST_CASE("decode: parse by position - samples that look like tick records or erased records are data") {

@@ -151,7 +151,8 @@ TEST_CASE("decode (emulator): exit codes - 0 clean, 1 damaged (what is intact st
 }
 
 TEST_CASE("decode (emulator): --align-to puts the decoded time on the truth's clock, and the score then holds") {
-    // walk.yaml's `r` at 0.5 s restarts Timer1: decoded time 0 is about 0.1 s after the truth's.
+    // walk.yaml's `r` at 0.5 s restarts Timer1; the gap record it leaves (formats.md) holds the
+    // TMR1 phase it cut off, so the decoded time is on the truth's clock within a few ms already.
     const Run run("scenarios/walk.yaml", "--set duration_s=20", "walk-align");
     const std::string& dir = run.dir;
     const std::string cal = std::string(EMU_SOURCE_DIR) + "/scenarios/calibration/seed_board.json";
@@ -160,8 +161,8 @@ TEST_CASE("decode (emulator): --align-to puts the decoded time on the truth's cl
                   "' --align-to '" + dir + "/truth.csv' --json '" + dir + "/al.json'") == 0);
     std::ifstream jf(dir + "/al.json");
     const nlohmann::json j = nlohmann::json::parse(jf);
-    CHECK(j["time_offset_s"].get<double>() == doctest::Approx(0.1).epsilon(0.05));
-    // gekf on the aligned file scores as emu run's own pipeline does; on the unaligned one, worse.
+    CHECK(std::abs(j["time_offset_s"].get<double>()) < 0.01);
+    // gekf on the aligned file scores as emu run's own pipeline does; the unaligned one, no better.
     for (const char* f : {"al", "raw"})
         CHECK(run_emu("fuse '" + dir + "/" + f + ".csv' --out '" + dir + "/" + f + "_o.csv'") == 0);
     CHECK(run_emu("score '" + dir + "/al_o.csv' '" + dir + "/truth.csv' --json '" + dir + "/al_s.json'") == 0);
@@ -170,27 +171,35 @@ TEST_CASE("decode (emulator): --align-to puts the decoded time on the truth's cl
     const auto sa = nlohmann::json::parse(a), sr = nlohmann::json::parse(r), ss = nlohmann::json::parse(s);
     const double al = sa["orientation"]["inclination_rmse_deg"], raw = sr["orientation"]["inclination_rmse_deg"];
     CHECK(al == doctest::Approx(ss["orientation"]["inclination_rmse_deg"].get<double>()).epsilon(0.02));
-    CHECK(al < raw);
+    CHECK(al <= raw * 1.02);
 }
 
-TEST_CASE("decode (emulator): a power loss 5 ms into tick 20's ISR loses only the gyro's tick 20") {
+TEST_CASE("decode (emulator): a power loss 5 ms into tick 20's ISR - the open tick is damage, tick 19 and the restart are whole") {
     // walk.yaml without the PC's `r`: the supply fails at 2.109247 s, after the accelerometer's
-    // part of tick 20 was programmed and before the gyro's; after the restart both regions go
-    // on with tick 21. Gyro tick 19 is whole and decoded (it was reported lost before).
+    // part of tick 20 was programmed and before the gyro's and before either commit
+    // (formats.md, "Commit"): the accelerometer's open tick 20 is damage, never a tick. No
+    // region committed tick 20, so the restart writes a gap record of unknown length and
+    // numbers its first tick 20 again. Gyro tick 19 is whole and decoded (it was reported lost
+    // once).
     const Run run("scenarios/walk.yaml",
                   "--set duration_s=4 --set 'host=[]' --set 'device.battery.dropouts=[{at_s: 2.109247, duration_s: 0.3}]'",
                   "power-loss");
     const DecodedLog log = decode_flash(read_file_bytes(run.dir + "/flash.bin"));
     std::string d;
-    for (const auto& x : log.damaged) d += x.what + "\n";
+    for (const auto& x : log.damaged) d += x.region + ": " + x.what + "\n";
     INFO(d);
-    CHECK(log.gyro.lost_ticks == std::vector<std::uint32_t>{20});
+    CHECK(log.gyro.lost_ticks.empty());
     CHECK(log.accel.lost_ticks.empty());
+    REQUIRE(log.damaged.size() == 1);
+    CHECK(log.damaged[0].region == "accel");
     CHECK(!log.clean());
-    std::vector<std::uint32_t> g;
-    for (const auto& t : log.gyro.ticks) g.push_back(t.tick);
-    CHECK(std::find(g.begin(), g.end(), 19u) != g.end());
-    CHECK(std::find(g.begin(), g.end(), 21u) != g.end());
+    REQUIRE(log.gaps.size() == 1);
+    CHECK(log.gaps[0].before_tick == 20);
+    CHECK(!log.gaps[0].length_counts.has_value());
+    for (const auto* s : {&log.gyro, &log.accel}) {
+        REQUIRE(s->ticks.size() == 35);  // 0..19 before the cut, 20..34 after it
+        for (std::size_t i = 0; i < s->ticks.size(); ++i) CHECK(s->ticks[i].tick == i);
+    }
 }
 
 TEST_CASE("decode (emulator): a NACKing accelerometer - a warning, rate not measured, imu.csv keeps the gyro rows") {
@@ -216,4 +225,36 @@ TEST_CASE("decode (emulator): a NACKing accelerometer - a warning, rate not meas
     CHECK(s["pc"]["accel_rate_hz"].is_null());
     CHECK(s["pc"]["clean"] == false);
     CHECK(s["pc"]["rows"].get<std::size_t>() > 800);
+}
+
+TEST_CASE("decode (emulator): a bit flip in old tick 100 - the firmware, its read-back and the PC all go on past it") {
+    // The issue's case: the count byte of gyro tick 100 flipped in a 12 s walk's image, then 3 s
+    // more from that image. The firmware's start-up scan resyncs past the damage (formats.md),
+    // so it appends tick 120 on right after tick 119 with a gap record of unknown length; the
+    // emulator's read-back (summary.json flash.gyro) and the decoder both see every new tick.
+    const Run first("scenarios/walk.yaml", "--set duration_s=12 --set 'host=[]'", "flip-1");
+    auto img = read_file_bytes(first.dir + "/flash.bin");
+    const DecodedLog before = decode_flash(img);
+    REQUIRE(before.gyro.ticks.size() >= 110);
+    REQUIRE(before.gyro.ticks[100].tick == 100);
+    const std::uint32_t last = before.gyro.ticks.back().tick;
+    img[before.gyro.ticks[100].offset + 4] ^= 0x01;
+    const std::string flipped = first.dir + "/flipped.bin";
+    std::ofstream(flipped, std::ios::binary).write(reinterpret_cast<const char*>(img.data()), static_cast<long>(img.size()));
+    const Run second("scenarios/walk.yaml", "--set duration_s=3 --set 'host=[]' --set device.flash.image='" + flipped + "'",
+                     "flip-2");
+    const DecodedLog log = decode_flash(read_file_bytes(second.dir + "/flash.bin"));
+    std::string d;
+    for (const auto& x : log.damaged) d += x.region + ": " + x.what + "\n";
+    INFO(d);
+    CHECK(log.gyro.lost_ticks == std::vector<std::uint32_t>{100});
+    CHECK(log.accel.lost_ticks.empty());
+    REQUIRE(log.gaps.size() == 1);
+    CHECK(log.gaps[0].before_tick == last + 1);
+    CHECK(log.gyro.ticks.back().tick >= last + 25);  // ~29 new ticks in 3 s
+    std::ifstream sf(second.dir + "/summary.json");
+    const auto s = nlohmann::json::parse(sf);
+    CHECK(s["flash"]["gyro"]["ticks"].get<std::size_t>() == log.gyro.ticks.size());
+    CHECK(s["flash"]["gyro"]["damaged"] == true);
+    CHECK(s["flash"]["gyro"]["gap_records"] == 1);
 }

@@ -9,6 +9,7 @@
 #include "emu/board/imu_board.hpp"
 #include "emu/sim/board_session.hpp"
 #include "emu/sim/flash_layout.hpp"
+#include "emu/sim/intent_check.hpp"
 #include "emu/sim/truth_writer.hpp"
 
 namespace emu::sim {
@@ -26,7 +27,9 @@ public:
                                          : spec.motion,
                                      spec.mount, spec.seed, spec.base_dir)),
           stimulus_(motion::stimulus_of(*traj_, spec.mount)),
-          board_(m, diag, trace, stimulus_, spec.imu) {
+          board_(m, diag, trace, stimulus_, spec.imu),
+          intent_("intent_check", {spec.accel_odr_hz, spec.accel_range_g, spec.gyro_rate_hz, spec.gyro_range_dps},
+                  board_.accel, board_.gyro, diag) {
         if (!spec.flash_image_in.empty()) board_.flash.load(spec.flash_image_in);
         for (const auto& h : spec.host) {
             board_.pc->send_at(sc_core::sc_time(h.at_s, sc_core::SC_SEC), h.bytes);
@@ -58,6 +61,10 @@ public:
         return now.to_seconds() - last_rx_s < 2.0;
     }
     std::uint64_t uart_framing_errors() const override { return board_.pc->framing_errors(); }
+    double last_rx_s() const override {
+        const auto& rx = board_.pc->received();
+        return rx.empty() ? -1.0 : rx.back().t.to_seconds();
+    }
 
     void summarize(nlohmann::ordered_json& s, const sc_core::sc_time& t) override {
         auto spi_violations = nlohmann::ordered_json::array();
@@ -74,12 +81,15 @@ public:
                     {"spi", {{"bytes", board_.spi.bytes()}, {"violation_count", board_.spi.violation_count()},
                              {"violations", spi_violations}}}};
         auto& b = board_;
+        intent_.finish(t);  // the last look at what the firmware configured
         s["device"] = {{"preset", spec_.preset},
                        {"accel_bus", spec_.imu.accel_bus == board::AccelBus::mcu ? "mcu" : "gyro_aux"},
                        {"intended", {{"accel_odr_hz", spec_.accel_odr_hz}, {"accel_range_g", spec_.accel_range_g},
                                      {"gyro_rate_hz", spec_.gyro_rate_hz}, {"gyro_range_dps", spec_.gyro_range_dps}}},
                        {"configured", {{"accel_active", b.accel.active()}, {"accel_odr_hz", b.accel.odr_hz()},
-                                       {"gyro_rate_hz", b.gyro.nominal_sample_rate_hz()}}}};
+                                       {"gyro_rate_hz", b.gyro.nominal_sample_rate_hz()}}},
+                       // Device keys the firmware did not set (IntentCheck): the scenario_not_honoured check.
+                       {"not_honoured", intent_.to_json()}};
         s["fifo"] = {{"accel", {{"overflows", b.accel.fifo_overflows()}, {"max_fill", b.accel.fifo_high_water()}}},
                      {"gyro", {{"overflows", b.gyro.fifo_overflows()}, {"max_fill_bytes", b.gyro.fifo_high_water_bytes()},
                                {"samples", b.gyro.samples()}}}};
@@ -137,6 +147,7 @@ private:
     std::unique_ptr<motion::Trajectory> traj_;
     ImuStimulus stimulus_;
     board::ImuBoard board_;
+    IntentCheck intent_;
 };
 
 }  // namespace

@@ -25,6 +25,8 @@ public:
     virtual std::uint64_t uart_framing_errors() const = 0;
     virtual void summarize(nlohmann::ordered_json& summary, const sc_core::sc_time& t_end) = 0;
     virtual void write_files(const std::string& dir, const sc_core::sc_time& t_end) = 0;
+    // When the PC received its last byte (seconds; -1: none yet).
+    virtual double last_rx_s() const = 0;
     // Whether the PC is still receiving a transfer it asked for (the run then goes on).
     virtual bool transfer_pending(const sc_core::sc_time& /*now*/) const { return false; }
     // Whether the run may go on past its duration (a transfer was requested): the CPU's

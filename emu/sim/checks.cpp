@@ -46,6 +46,8 @@ struct Rule {
     std::string finding_code;  // where the first offence's time comes from ("" = none)
     // Or a list in the summary whose first entry has the time (t_s), e.g. flash.hazards.
     std::vector<const char*> first_in_list = {};
+    // More words for a failure's `why` (which keys, which values), or none.
+    std::function<std::string(const Json&)> detail = {};
 };
 
 const std::vector<Rule>& rules() {
@@ -148,6 +150,24 @@ const std::vector<Rule>& rules() {
              return num(s, {"pc", "saturated", "accel"}, std::nan("")) + num(s, {"pc", "saturated", "gyro"}, std::nan(""));
          },
          ""},
+        // On by default (limit 0) on the IMU board: a device key the firmware did not set
+        // (emu/sim/intent_check.hpp) would make the run look like the one asked for.
+        {{"scenario_not_honoured", true, "device keys (accel.odr_hz, accel.range_g, gyro.rate_hz, gyro.range_dps) "
+                                         "whose value the firmware did not configure in the part; on by default, "
+                                         "limit 0", 0.0},
+         [](const Json& s) {
+             const Json* d = s.contains("device") ? &s["device"] : nullptr;
+             return d && d->contains("not_honoured") ? static_cast<double>((*d)["not_honoured"].size()) : std::nan("");
+         },
+         "scenario-not-honoured", {},
+         [](const Json& s) {
+             std::string out;
+             for (const auto& m : s["device"]["not_honoured"])
+                 out += fmt::format("{}{}: {:g} intended, the firmware set {:g}", out.empty() ? "" : "; ",
+                                    m["key"].get<std::string>(), m["intended"].get<double>(),
+                                    m["configured"].get<double>());
+             return out;
+         }},
         {{"findings_errors", true, "error findings (crash, hang, protocol errors, no ISR, ...)"},
          [](const Json& s) { return num(s, {"findings", "errors"}); }, ""},
     };
@@ -169,8 +189,9 @@ Json evaluate_checks(const Json& summary, const std::map<std::string, double>& e
     Json out = Json::object();
     for (const auto& r : rules()) {
         const auto it = expect.find(r.info.name);
-        if (it == expect.end()) continue;
-        const double v = r.value(summary), th = it->second;
+        const double v = r.value(summary);
+        if (it == expect.end() && !(std::isfinite(r.info.default_threshold) && std::isfinite(v))) continue;
+        const double th = it != expect.end() ? it->second : r.info.default_threshold;
         const bool pass = r.info.at_most ? v <= th : v >= th;  // NaN (not measured) fails both
         Json c = {{"value", std::isfinite(v) ? Json(v) : Json(nullptr)}, {"threshold", th}, {"pass", pass}};
         if (!pass) {
@@ -179,6 +200,7 @@ Json evaluate_checks(const Json& summary, const std::map<std::string, double>& e
                                         : fmt::format("{}: not measured (the PC side found no data to score; see pc in "
                                                       "summary.json)",
                                                       r.info.name);
+            if (r.detail && std::isfinite(v)) c["why"] = c["why"].get<std::string>() + " (" + r.detail(summary) + ")";
             if (!r.finding_code.empty())
                 if (const Json* f = first_finding(summary, r.finding_code)) c["first_t_s"] = (*f)["t_s"];
             if (!r.first_in_list.empty()) {

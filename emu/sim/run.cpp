@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -75,6 +76,15 @@ struct RunControl : sc_core::sc_module {
 
 double us(const sc_time& t) { return t.to_seconds() * 1e6; }
 
+// When the PC has sent its last host entry, seconds: entries go out back to back, an entry due
+// while earlier bytes are still going out waits for them (board/serial_peer), 10 bit times a
+// byte (8N1 at device.pc.baud).
+double host_sending_end_s(const RunSpec& spec) {
+    double tail = 0;
+    for (const auto& h : spec.host) tail = std::max(tail, h.at_s) + 10.0 * h.bytes.size() / spec.pc_baud;
+    return tail;
+}
+
 nlohmann::ordered_json findings_json(const Diagnostics& diag) {
     nlohmann::ordered_json j;
     j["errors"] = diag.errors();
@@ -111,9 +121,19 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     std::unique_ptr<BoardSession> board;
     if (spec.board == BoardKind::selftest) board = make_selftest_session(spec, *m, diag, trace);
     else board = make_imu_session(spec, *m, diag, trace);
-    if (board->may_extend()) m->ctx.horizon = end + kTransferCap + sc_time(1, SC_SEC);  // past RunControl's cap
-    RunControl control("run_control", end, spec.progress,
-                       [&board](const sc_time& now) { return board->transfer_pending(now); });
+    // A host entry due after duration_s is sent, and the run goes on for it (docs/scenarios.md,
+    // duration_s): until it has gone out and the board's answer has come (2 s without a byte
+    // from the board), or, for a `t`, until the transfer's END (transfer_pending).
+    const double host_end_s = host_sending_end_s(spec);
+    const bool host_after_end = host_end_s > spec.duration_s;
+    if (board->may_extend() || host_after_end)
+        m->ctx.horizon = end + kTransferCap + sc_time(1, SC_SEC);  // past RunControl's cap
+    RunControl control("run_control", end, spec.progress, [&board, host_end_s, host_after_end](const sc_time& now) {
+        const double t = now.to_seconds();
+        if (host_after_end && t < host_end_s) return true;  // the PC has still to send
+        if (board->may_extend()) return board->transfer_pending(now);
+        return host_after_end && t - std::max(host_end_s, board->last_rx_s()) < 2.0;
+    });
 
     // sc_stop() at the end of the run is the plan, not news.
     sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);

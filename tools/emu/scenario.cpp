@@ -74,6 +74,10 @@ Scenario load_scenario(const std::string& path, const std::string& firmware_over
         const Where w{fmt::format("--set {}", s), 0, 0};
         if (eq == std::string::npos || eq == 0)
             fail_at(w, "expected --set KEY=VALUE, e.g. --set device.accel.clock_ppm=20000");
+        // Includes are read before the --set values: an include set here would do nothing.
+        if (s.substr(0, eq) == "include")
+            fail_at(w, "key 'include' cannot be set with --set (includes are merged before --set values apply): "
+                       "write it in the scenario file");
         set_path(root, s.substr(0, eq), parse_yaml_value(s.substr(eq + 1), w));
     }
 

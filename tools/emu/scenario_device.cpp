@@ -39,6 +39,15 @@ Eigen::Matrix3d read_matrix3(const Node& n, const std::string& key) {
     return m;
 }
 
+// A correlation time shapes the bias-instability process only: with no instability it would
+// be accepted and change nothing (issue #10: no key that does nothing).
+void require_partner(const Node& v, const std::string& key, const Eigen::Vector3d& sigma, const std::string& partner) {
+    if ((sigma.array() == 0.0).all())
+        fail_at(v.where, fmt::format("key '{}': has no effect while {} is [0, 0, 0] (it is the correlation time of "
+                                     "that process): set {} too, or remove this key",
+                                     key, partner, partner));
+}
+
 }  // namespace
 
 void read_device(const Node& n, Scenario& sc) {
@@ -80,6 +89,7 @@ void read_device(const Node& n, Scenario& sc) {
         if (const Node* v = a->find("bias_corr_time_s")) b.accel.bias_corr_time_s = read_number(*v, "device.accel.bias_corr_time_s", 1e-3, 1e6, "seconds");
         if (const Node* v = a->find("random_walk_g_rts")) b.accel.random_walk = read_vec3(*v, "device.accel.random_walk_g_rts", 0, 1);
         if (const Node* v = a->find("misalignment")) b.accel.misalignment = read_matrix3(*v, "device.accel.misalignment");
+        if (const Node* v = a->find("bias_corr_time_s")) require_partner(*v, "device.accel.bias_corr_time_s", b.accel.bias_instability, "device.accel.bias_instability_g");
     }
     if (const Node* g = n.find("gyro")) {
         only_keys(*g, "device.gyro", {"rate_hz", "range_dps", "clock_ppm", "clock_jitter_s", "bias_dps", "scale", "noise",
@@ -102,13 +112,15 @@ void read_device(const Node& n, Scenario& sc) {
             b.gyro.clock_ppm_internal = b.gyro.clock_ppm_pll = read_number(*v, "device.gyro.clock_ppm", -300000, 300000, "ppm");
         if (const Node* v = g->find("bias_dps")) b.gyro.bias_dps = read_vec3(*v, "device.gyro.bias_dps", -100, 100);
         if (const Node* v = g->find("scale")) b.gyro.scale = read_vec3(*v, "device.gyro.scale", 0.5, 1.5);
+        // true puts the datasheet's noise back (the ideal preset has none): it did nothing.
         if (const Node* v = g->find("noise"))
-            if (!read_bool(*v, "device.gyro.noise")) b.gyro.noise_density_dps_rthz = 0;
+            b.gyro.noise_density_dps_rthz = read_bool(*v, "device.gyro.noise") ? chips::Imu3000::Config{}.noise_density_dps_rthz : 0.0;
         if (const Node* v = g->find("clock_jitter_s")) b.gyro.clock_jitter_s = read_number(*v, "device.gyro.clock_jitter_s", 0, 1e-3, "seconds RMS");
         if (const Node* v = g->find("bias_instability_dps")) b.gyro.bias_instability = read_vec3(*v, "device.gyro.bias_instability_dps", 0, 10);
         if (const Node* v = g->find("bias_corr_time_s")) b.gyro.bias_corr_time_s = read_number(*v, "device.gyro.bias_corr_time_s", 1e-3, 1e6, "seconds");
         if (const Node* v = g->find("random_walk_dps_rts")) b.gyro.random_walk = read_vec3(*v, "device.gyro.random_walk_dps_rts", 0, 10);
         if (const Node* v = g->find("misalignment")) b.gyro.misalignment = read_matrix3(*v, "device.gyro.misalignment");
+        if (const Node* v = g->find("bias_corr_time_s")) require_partner(*v, "device.gyro.bias_corr_time_s", b.gyro.bias_instability, "device.gyro.bias_instability_dps");
     }
     if (const Node* f = n.find("flash")) {
         only_keys(*f, "device.flash", {"timing", "image"});

@@ -36,6 +36,22 @@ std::string join(const std::vector<std::string>& v) {
     return out;
 }
 
+// The self-test board has no sensors, no flash, no battery model, no wearer and no PC side:
+// those keys would be accepted and do nothing there.
+void reject_imu_keys(const Node& root) {
+    auto no = [](const Node& n, const std::string& key) {
+        fail_at(n.key_where, fmt::format("key '{}' has no effect on board: selftest (the self-test board has an I2C "
+                                         "register target, a JEDEC SPI device and an LED; docs/firmware.md): remove "
+                                         "it, or use board: imu",
+                                         key));
+    };
+    for (const char* k : {"mount", "motion", "analysis"})
+        if (const Node* n = root.find(k)) no(*n, k);
+    if (const Node* d = root.find("device"); d && d->is_map())
+        for (const auto& kv : d->map)
+            if (kv.first != "pc") no(kv.second, "device." + kv.first);
+}
+
 }  // namespace
 
 double read_number(const Node& n, const std::string& key, double lo, double hi, const std::string& unit_hint) {
@@ -132,6 +148,7 @@ void read_top(const Node& root, Scenario& sc) {
     sc.firmware = read_text(require(root, "firmware", ""), "firmware");
     if (const Node* n = root.find("board"))
         s.board = read_word(*n, "board", {"imu", "selftest"}) == "imu" ? sim::BoardKind::imu : sim::BoardKind::selftest;
+    if (s.board == sim::BoardKind::selftest) reject_imu_keys(root);
     if (const Node* n = root.find("device")) read_device(*n, sc);
     else read_device(Node{Node::Kind::map, "", {}, {}, root.where, root.where}, sc);  // the preset's defaults
     if (const Node* n = root.find("mount")) read_mount(*n, sc);
@@ -191,6 +208,12 @@ void read_host(const Node& host, Scenario& sc) {
             fail_at(a.where, fmt::format("key '{}.at_s': {} comes before the previous entry ({}); list host entries "
                                          "in time order",
                                          where, at, last));
+        // Sent even after duration_s (the run goes on for it), but not past the 12 h a run may
+        // go on for a transfer (emu/sim/run.cpp, kTransferCap).
+        if (at > sc.spec.duration_s + 12 * 3600.0)
+            fail_at(a.where, fmt::format("key '{}.at_s': {} s is more than 12 h after duration_s ({} s), as far as a "
+                                         "run goes on for the PC: make duration_s longer",
+                                         where, at, sc.spec.duration_s));
         last = at;
         const std::string text = read_text(require(item, "send", where), where + ".send");
         sc.spec.host.push_back({at, std::vector<std::uint8_t>(text.begin(), text.end())});

@@ -1,0 +1,348 @@
+// No scenario key that does nothing (issue #10, section 4): every key docs/scenarios.md lists,
+// given a changed value, changes an output or is refused — a device key the firmware does not
+// honour is an error finding and fails the scenario_not_honoured check. Also: a host command
+// due after duration_s is sent and the run goes on for it. Runs the real binary.
+#include <doctest/doctest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Out {
+    int exit_code;
+    std::string text;
+};
+
+fs::path scratch() {
+    const fs::path d = fs::temp_directory_path() / ("emu-keys-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+}
+
+Out sh(const std::string& args) {
+    const fs::path log = scratch() / "log.txt";
+    const int status = std::system((std::string(EMU_BINARY) + " " + args + " > " + log.string() + " 2>&1").c_str());
+    std::stringstream ss;
+    ss << std::ifstream(log).rdbuf();
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+}
+
+std::string read_file(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+nlohmann::json summary_of(const fs::path& out) { return nlohmann::json::parse(read_file(out / "summary.json")); }
+
+// A short walk from the first instant (so that mount and lever arm act on the truth), the
+// logger started by `r`, the PC side on, no expect: (so checks do not decide the exit code).
+fs::path base_scenario() {
+    const fs::path p = scratch() / "keys-base.yaml";
+    std::ofstream(p) << "name: keys\nduration_s: 1.2\nseed: 42\nfirmware: logger\n"
+                        "motion:\n  - walk: {duration_s: 1.2, cadence_spm: 105, placement: waist}\n"
+                        "host:\n  - {at_s: 0.5, send: \"\\0r\"}\n"
+                        "analysis:\n  calibration: "
+                     << EMU_SOURCE_DIR << "/scenarios/calibration/seed_board.json\n";
+    return p;
+}
+
+Out run_with(const std::string& sets, const fs::path& out) {
+    fs::remove_all(out);
+    return sh("run " + base_scenario().string() + " -q " + sets + " --out " + out.string());
+}
+
+// What an output shows at "file" or "file#/json/pointer" ("<absent>" if it is not there).
+std::string show(const fs::path& out, const std::string& what) {
+    const auto hash = what.find('#');
+    const std::string file = what.substr(0, hash);
+    if (!fs::exists(out / file)) return "<absent>";
+    if (hash == std::string::npos) return read_file(out / file);
+    const auto j = nlohmann::json::parse(read_file(out / file));
+    const nlohmann::json::json_pointer ptr(what.substr(hash + 1));
+    return j.contains(ptr) ? j[ptr].dump() : "<absent>";
+}
+
+}  // namespace
+
+TEST_CASE("keys: device.accel.odr_hz=800 with the logger (which sets 100 Hz) is an error and fails scenario_not_honoured") {
+    const fs::path out = scratch() / "odr";
+    const auto r = run_with("--set device.accel.odr_hz=800", out);
+    CAPTURE(r.text);
+    CHECK(r.exit_code == 1);
+    const auto s = summary_of(out);
+    CHECK(s["ok"] == false);
+    CHECK(s["findings"]["by_kind"].contains("mma8451q/scenario-not-honoured"));
+    const auto& c = s["checks"]["scenario_not_honoured"];
+    CHECK(c["pass"] == false);
+    CHECK(c["value"] == 1);
+    CHECK(c["threshold"] == 0);
+    CHECK(c["why"].get<std::string>().find("device.accel.odr_hz: 800 intended, the firmware set 100") !=
+          std::string::npos);
+    REQUIRE(s["device"]["not_honoured"].size() == 1);
+    CHECK(s["device"]["not_honoured"][0]["key"] == "device.accel.odr_hz");
+    // The message names the key, both values, the register, and how to get a firmware that honours it.
+    std::string msg, severity;
+    for (const auto& f : s["findings"]["list"])
+        if (f["code"] == "scenario-not-honoured") {
+            msg = f["message"];
+            severity = f["severity"];
+        }
+    CAPTURE(msg);
+    CHECK(severity == "error");
+    CHECK(msg.find("device.accel.odr_hz: the scenario intends 800 Hz, the firmware set 100 Hz") != std::string::npos);
+    CHECK(msg.find("CTRL_REG1 = 0x19") != std::string::npos);
+    CHECK(msg.find("CTRL_REG1.DR = 0") != std::string::npos);
+    CHECK(msg.find("emu_add_firmware") != std::string::npos);
+    CHECK(msg.find("--firmware") != std::string::npos);
+    CHECK(r.text.find("scenario-not-honoured") == std::string::npos);  // -q: findings only in summary.json
+
+    // The scenario's own value: the check is on, and passes.
+    const fs::path ok = scratch() / "odr-ok";
+    const auto r0 = run_with("", ok);
+    CAPTURE(r0.text);
+    CHECK(r0.exit_code == 0);
+    const auto s0 = summary_of(ok);
+    CHECK(s0["checks"]["scenario_not_honoured"]["pass"] == true);
+    CHECK(s0["checks"]["scenario_not_honoured"]["value"] == 0);
+    CHECK(s0["device"]["not_honoured"].empty());
+}
+
+TEST_CASE("keys: no scenario key is accepted and ignored (every key of docs/scenarios.md, changed, acts or errors)") {
+    // set: the --set arguments; base: more --set arguments for the baseline and the run alike;
+    // then what must happen: "file" or "file#/pointer" differs from the baseline, or
+    // "error:TEXT" (exit 2, TEXT in the message), or "finding:SOURCE/code" (exit 1).
+    struct Case {
+        std::string set, base, expect;
+    };
+    const std::string img = (scratch() / "image.bin").string();
+    const std::string cal = std::string(EMU_SOURCE_DIR) + "/scenarios/calibration/seed_board.json";
+    const std::vector<Case> cases = {
+        // Top level.
+        {"--set name=other", "", "summary.json#/scenario"},
+        {"--set duration_s=1.3", "", "summary.json#/sim_time_s"},
+        {"--set seed=7", "", "flash.bin"},
+        {"--set firmware=logger_seed", "", "flash.bin"},
+        {"--set board=selftest", "", "error:has no effect on board: selftest"},
+        {"--set 'include=" + std::string(EMU_SOURCE_DIR) + "/scenarios/walk.yaml'", "",
+         "error:key 'include' cannot be set with --set"},  // in a file it acts: every shipped scenario test
+        // device
+        {"--set device.preset=ideal", "", "flash.bin"},
+        // The logger reaches the accelerometer through the IMU-3000's pass-through: the same data,
+        // over the aux bus.
+        {"--set device.accel_bus=gyro_aux", "", "summary.json#/bus/i2c_aux/transactions"},
+        {"--set device.accel.odr_hz=800", "", "finding:mma8451q/scenario-not-honoured"},
+        {"--set device.accel.range_g=8", "", "finding:mma8451q/scenario-not-honoured"},
+        {"--set device.accel.clock_ppm=50000", "", "flash.bin"},
+        {"--set 'device.accel.bias_g=[0.1, 0, 0]'", "", "flash.bin"},
+        {"--set 'device.accel.scale=[1.1, 1, 1]'", "", "flash.bin"},
+        {"--set device.accel.noise=false", "", "flash.bin"},
+        {"--set device.accel.noise=true", "--set device.preset=ideal", "flash.bin"},
+        {"--set 'device.accel.bias_instability_g=[0.01, 0.01, 0.01]'", "", "flash.bin"},
+        {"--set device.accel.bias_corr_time_s=10", "", "error:has no effect while device.accel.bias_instability_g"},
+        {"--set device.accel.bias_corr_time_s=0.01", "--set 'device.accel.bias_instability_g=[0.01, 0.01, 0.01]'",
+         "flash.bin"},
+        {"--set 'device.accel.random_walk_g_rts=[0.01, 0.01, 0.01]'", "", "flash.bin"},
+        {"--set 'device.accel.misalignment=[[1, 0.05, 0], [0, 1, 0], [0, 0, 1]]'", "", "flash.bin"},
+        {"--set device.accel.clock_jitter_s=1e-4", "", "truth_accel.csv"},
+        {"--set device.gyro.rate_hz=200", "", "finding:gyro/scenario-not-honoured"},
+        {"--set device.gyro.range_dps=500", "", "finding:gyro/scenario-not-honoured"},
+        {"--set device.gyro.clock_ppm=50000", "", "flash.bin"},
+        {"--set 'device.gyro.bias_dps=[1, 0, 0]'", "", "flash.bin"},
+        {"--set 'device.gyro.scale=[1.1, 1, 1]'", "", "flash.bin"},
+        {"--set device.gyro.noise=false", "", "flash.bin"},
+        {"--set device.gyro.noise=true", "--set device.preset=ideal", "flash.bin"},
+        {"--set 'device.gyro.bias_instability_dps=[0.5, 0.5, 0.5]'", "", "flash.bin"},
+        {"--set device.gyro.bias_corr_time_s=10", "", "error:has no effect while device.gyro.bias_instability_dps"},
+        {"--set device.gyro.bias_corr_time_s=0.01", "--set 'device.gyro.bias_instability_dps=[0.5, 0.5, 0.5]'",
+         "flash.bin"},
+        {"--set 'device.gyro.random_walk_dps_rts=[0.5, 0.5, 0.5]'", "", "flash.bin"},
+        {"--set 'device.gyro.misalignment=[[1, 0.05, 0], [0, 1, 0], [0, 0, 1]]'", "", "flash.bin"},
+        {"--set device.gyro.clock_jitter_s=1e-4", "", "truth_gyro.csv"},
+        {"--set device.flash.timing=max", "", "summary.json#/cpu/isr/T1/max_us"},
+        {"--set device.flash.image=" + img, "", "flash.bin"},
+        {"--set device.battery.capacity_mAh=100", "", "summary.json#/power/battery_life_h"},
+        {"--set device.battery.initial_soc=0.5", "", "summary.json#/power/battery_v_end"},
+        {"--set device.battery.cells=4", "", "summary.json#/power/battery_v_end"},
+        {"--set 'device.battery.dropouts=[{at_s: 0.8, duration_s: 0.1}]'", "", "finding:power/brown-out"},
+        {"--set device.pc.baud=4800", "", "uart.bin"},
+        // mount
+        {"--set mount.roll_deg=10", "", "truth.csv"},
+        {"--set mount.pitch_deg=10", "", "truth.csv"},
+        {"--set mount.yaw_deg=10", "", "truth.csv"},
+        {"--set 'mount.lever_arm_m=[0.1, 0, 0]'", "", "truth.csv"},
+        // motion (each primitive's own keys: the in-process test below)
+        {"--set 'motion=[{static: {duration_s: 1.2}}]'", "", "truth.csv"},
+        // host
+        {"--set 'host=[{at_s: 0.3, send: \"\\0r\"}]'", "", "flash.bin"},
+        // analysis
+        {"--set analysis.enabled=false", "", "summary.json#/pc"},
+        {"--set analysis.source=uart", "", "summary.json#/pc"},
+        {"--set analysis.timebase=seed", "", "imu.csv"},
+        {"--set analysis.calibration=" + cal, "--set analysis.calibration=" + img + ".cal.json", "imu.csv"},
+        {"--set analysis.filter=madgwick", "", "orientation.csv"},
+        {"--set 'analysis.params={beta: 0.5}'", "--set analysis.filter=madgwick", "orientation.csv"},
+        {"--set analysis.motion=false", "", "motion.csv"},
+        {"--set analysis.score_from_s=0.6", "", "summary.json#/orientation/roll/rmse_deg"},
+        // expect: every check, given a threshold, is evaluated into summary.json
+        {"--set expect.max_isr_us=1", "", "summary.json#/checks/max_isr_us"},
+    };
+    // An earlier image for device.flash.image, and a calibration with other numbers for analysis.calibration.
+    {
+        const fs::path out = scratch() / "key-image";
+        const auto r = run_with("", out);
+        REQUIRE(r.exit_code == 0);
+        fs::copy_file(out / "flash.bin", img, fs::copy_options::overwrite_existing);
+        std::string c = read_file(cal);
+        const auto at = c.find("\"bias\"");
+        REQUIRE(at != std::string::npos);
+        const auto digit = c.find_first_of("0123456789", at);
+        c.insert(digit, "1");  // one bias 10x (or more) larger
+        std::ofstream(img + ".cal.json") << c;
+    }
+    std::map<std::string, fs::path> baselines;
+    int n = 0;
+    for (const auto& k : cases) {
+        CAPTURE(k.set);
+        CAPTURE(k.base);
+        CAPTURE(k.expect);
+        const fs::path out = scratch() / ("key-" + std::to_string(n++));
+        const auto r = run_with(k.base + " " + k.set, out);
+        CAPTURE(r.text);
+        if (k.expect.rfind("error:", 0) == 0) {
+            CHECK(r.exit_code == 2);
+            CHECK(r.text.find(k.expect.substr(6)) != std::string::npos);
+            continue;
+        }
+        REQUIRE(r.exit_code <= 1);
+        if (k.expect.rfind("finding:", 0) == 0) {
+            CHECK(r.exit_code == 1);
+            CHECK(summary_of(out)["findings"]["by_kind"].contains(k.expect.substr(8)));
+            continue;
+        }
+        if (!baselines.count(k.base)) {
+            const fs::path b = scratch() / ("key-base-" + std::to_string(baselines.size()));
+            const auto rb = run_with(k.base, b);
+            CAPTURE(rb.text);
+            REQUIRE(rb.exit_code == 0);
+            baselines[k.base] = b;
+        }
+        CHECK(show(out, k.expect) != show(baselines[k.base], k.expect));
+        fs::remove_all(out);
+    }
+}
+
+TEST_CASE("keys: a host command due after duration_s is sent and the run goes on for it (t: until END)") {
+    // A `t` after the recording time: the transfer runs to its END (it used to end the run at
+    // duration_s and cut the transfer), as a `t` before the end does.
+    const fs::path out = scratch() / "late-t";
+    const auto r = run_with("--set 'host=[{at_s: 0.5, send: \"\\0r\"}, {at_s: 1.5, send: \"\\0t\"}]'", out);
+    CAPTURE(r.text);
+    CHECK(r.exit_code <= 1);
+    const std::string uart = read_file(out / "uart.bin");
+    REQUIRE(uart.size() > 5);
+    CHECK(uart.find("LOG1G") != std::string::npos);
+    CHECK(uart.substr(uart.size() - 5) == "END\r\n");
+    const auto s = summary_of(out);
+    CHECK(s["recording_s"] == 1.2);
+    CHECK(s["sim_time_s"].get<double>() > 1.5);
+    CHECK(s["pc"]["source"] == "uart.bin");
+
+    // An `s` after duration_s: sent, answered, then the run ends (2 s without a byte).
+    const fs::path out2 = scratch() / "late-s";
+    const auto r2 = run_with("--set 'host=[{at_s: 0.5, send: \"\\0r\"}, {at_s: 1.5, send: \"\\0s\"}]'", out2);
+    CAPTURE(r2.text);
+    CHECK(r2.exit_code <= 1);
+    const std::string uart2 = read_file(out2 / "uart.bin");
+    CHECK(uart2.find("OK s") != std::string::npos);
+    const double t2 = summary_of(out2)["sim_time_s"].get<double>();
+    CHECK(t2 > 3.5);
+    CHECK(t2 < 4.5);
+
+    // Past what a run may go on for: refused at load time, naming the key.
+    const auto r3 = run_with("--set 'host=[{at_s: 50000, send: \"\\0t\"}]'", scratch() / "late-far");
+    CHECK(r3.exit_code == 2);
+    CHECK(r3.text.find("host[0].at_s") != std::string::npos);
+    CHECK(r3.text.find("more than 12 h after duration_s") != std::string::npos);
+}
+
+// The motion table of docs/scenarios.md is the motion library's (models/motion, primitives()):
+// every key of every primitive, changed from its default, changes the trajectory — or is
+// refused. In process: the library is what the scenario's motion: section feeds.
+#include "models/motion/trajectory.hpp"
+
+namespace {
+
+using emu::motion::SegmentSpec;
+
+// Largest difference in attitude (quaternion components), rate and specific force over the
+// segment, sampled every 5 ms.
+double trajectory_difference(const SegmentSpec& a, const SegmentSpec& b, double duration_s) {
+    const auto ta = emu::motion::make_profile({a}, emu::motion::Mount{}, 3);
+    const auto tb = emu::motion::make_profile({b}, emu::motion::Mount{}, 3);
+    double d = 0;
+    for (double t = 0; t <= duration_s + 1e-9; t += 0.005) {
+        const auto sa = ta->at(t), sb = tb->at(t);
+        d = std::max({d, (sa.q_nb.coeffs() - sb.q_nb.coeffs()).cwiseAbs().maxCoeff(),
+                      (sa.omega_b_dps - sb.omega_b_dps).cwiseAbs().maxCoeff(),
+                      (sa.f_b_g - sb.f_b_g).cwiseAbs().maxCoeff(), (sa.p_n_m - sb.p_n_m).cwiseAbs().maxCoeff()});
+    }
+    return d;
+}
+
+}  // namespace
+
+TEST_CASE("keys: every motion primitive's key, changed from its default, changes the motion or is refused") {
+    const double dur = 20;
+    for (const auto& p : emu::motion::primitives()) {
+        if (p.type == "replay") continue;  // file and rate_hz: tests/motion/test_replay.cpp
+        SegmentSpec base;
+        base.type = p.type;
+        base.numbers["duration_s"] = dur;
+        for (const auto& k : p.params) {
+            if (k.key == "duration_s") continue;
+            CAPTURE(p.type);
+            CAPTURE(k.key);
+            std::vector<SegmentSpec> changed;
+            if (k.kind == "word") {
+                for (const auto& c : k.choices)
+                    if (c != k.default_) {
+                        SegmentSpec s = base;
+                        s.words[k.key] = c;
+                        changed.push_back(s);
+                    }
+            } else {
+                const double d = k.default_.empty() ? 1.0 : std::stod(k.default_);
+                for (double v : {d * 1.2, d * 0.8, d + 0.5, d - 0.5, d + 5, d - 5}) {
+                    SegmentSpec s = base;
+                    s.numbers[k.key] = v;
+                    changed.push_back(s);
+                }
+            }
+            bool acted = false, refused_all = true;
+            std::string why;
+            for (const auto& s : changed) {
+                try {
+                    const double diff = trajectory_difference(base, s, dur);
+                    refused_all = false;
+                    if (diff > 1e-9) acted = true;
+                } catch (const std::exception& e) {
+                    why = e.what();
+                }
+                if (acted) break;
+            }
+            CAPTURE(why);
+            CHECK((acted || refused_all));
+            if (!acted) WARN_MESSAGE(false, p.type << "." << k.key << " did not act");
+        }
+    }
+}

@@ -91,6 +91,8 @@ public:
         cadence_ = p.num("cadence_spm");
         step_ = p.num("step_length_m");
         placement_ = p.word("placement");
+        // At the waist the side changes nothing: refused, not ignored (issue #10, as fall's side).
+        if (p.has("side") && placement_ == "waist") p.fail("side", "side applies to placement wrist or ankle only");
         side_ = p.word("side") == "right" ? 1 : -1;
         heading_ = p.opt("heading_deg") ? *p.opt("heading_deg") * kDeg : heading_of(c.q0);
         f_step_ = cadence_ / 60;

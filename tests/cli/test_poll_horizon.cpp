@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "support/fw_harness.hpp"
 
 namespace {
@@ -42,19 +44,21 @@ TEST_CASE("poll at the horizon: walk.yaml ending inside the logger's I2C or SPI 
     // PEN, ...), 2.607 s in an SPI1STAT.SPIRBF wait of the flash programming (both were
     // poll-forever errors).
     const std::string walk = std::string(EMU_SOURCE_DIR) + "/scenarios/walk.yaml";
-    for (const char* d : {"2.603", "2.607", "2.60225"}) {
+    for (const std::string d : {"2.603", "2.607", "2.60225"}) {
         CAPTURE(d);
         const auto out = std::filesystem::temp_directory_path() / ("emu-poll-" + std::to_string(::getpid()));
         std::filesystem::remove_all(out);
-        const std::string cmd = std::string(EMU_BINARY) + " run " + walk + " -q --set analysis.enabled=false --set duration_s=" +
-                                d + " --set 'expect={findings_errors: 0}' --out " + out.string() + " > /dev/null 2>&1";
+        const std::string cmd = std::string(EMU_BINARY) + " run " + walk + " -q --set duration_s=" + d + " --out " + out.string() + " > /dev/null 2>&1";
         const int status = std::system(cmd.c_str());
         std::stringstream ss;
         ss << std::ifstream(out / "summary.json").rdbuf();
         const std::string s = ss.str();
         CAPTURE(s.substr(0, 2000));
         CHECK(s.find("poll-forever") == std::string::npos);
+        CHECK(nlohmann::json::parse(s)["findings"]["errors"] == 0);
+        // Exit 1 is allowed: a run cut inside the flash programming of a tick leaves that tick
+        // incomplete, which max_pc_lost_ticks counts (2.607 s).
         CHECK(WIFEXITED(status));
-        CHECK(WEXITSTATUS(status) == 0);
+        CHECK(WEXITSTATUS(status) <= 1);
     }
 }

@@ -203,10 +203,10 @@ TEST_CASE("keys: no scenario key is accepted and ignored (every key of docs/scen
         REQUIRE(r.exit_code == 0);
         fs::copy_file(out / "flash.bin", img, fs::copy_options::overwrite_existing);
         std::string c = read_file(cal);
-        const auto at = c.find("\"bias\"");
+        const auto at = c.find("\"offset_g\"");
         REQUIRE(at != std::string::npos);
         const auto digit = c.find_first_of("0123456789", at);
-        c.insert(digit, "1");  // one bias 10x (or more) larger
+        c.insert(digit, "1");  // the accelerometer's x offset: 0.0327 g becomes 10.0327 g
         std::ofstream(img + ".cal.json") << c;
     }
     std::map<std::string, fs::path> baselines;
@@ -284,13 +284,21 @@ namespace {
 
 using emu::motion::SegmentSpec;
 
-// Largest difference in attitude (quaternion components), rate and specific force over the
-// segment, sampled every 5 ms.
+// Largest difference in attitude (quaternion components), rate, specific force and position
+// over the segment, sampled every 5 ms (or 4000 times).
+std::string fmt_spec(const SegmentSpec& s) {
+    std::string out = s.type + ":";
+    for (const auto& [k, v] : s.numbers) out += " " + k + "=" + std::to_string(v);
+    for (const auto& [k, v] : s.words) out += " " + k + "=" + v;
+    return out;
+}
+
 double trajectory_difference(const SegmentSpec& a, const SegmentSpec& b, double duration_s) {
     const auto ta = emu::motion::make_profile({a}, emu::motion::Mount{}, 3);
     const auto tb = emu::motion::make_profile({b}, emu::motion::Mount{}, 3);
-    double d = 0;
-    for (double t = 0; t <= duration_s + 1e-9; t += 0.005) {
+    double d = std::abs(ta->duration_s() - tb->duration_s());  // lie_s: a longer still end
+    const double step = std::max(0.005, duration_s / 4000);
+    for (double t = 0; t <= duration_s + 1e-9; t += step) {
         const auto sa = ta->at(t), sb = tb->at(t);
         d = std::max({d, (sa.q_nb.coeffs() - sb.q_nb.coeffs()).cwiseAbs().maxCoeff(),
                       (sa.omega_b_dps - sb.omega_b_dps).cwiseAbs().maxCoeff(),
@@ -302,47 +310,73 @@ double trajectory_difference(const SegmentSpec& a, const SegmentSpec& b, double 
 }  // namespace
 
 TEST_CASE("keys: every motion primitive's key, changed from its default, changes the motion or is refused") {
-    const double dur = 20;
+    // A key may apply only with another's value (rotate's rate_dps with a constant or ramp
+    // waveform, walk's side at the wrist or ankle, fall's lie_s instead of duration_s): each is
+    // tried over the primitive's defaults, with each choice of its other words, and without
+    // duration_s, and must act in one of those. (Where it cannot act the library refuses it:
+    // "rate_dps does not apply to waveform sine", "side applies to placement wrist or ankle only".)
     for (const auto& p : emu::motion::primitives()) {
         if (p.type == "replay") continue;  // file and rate_hz: tests/motion/test_replay.cpp
-        SegmentSpec base;
-        base.type = p.type;
-        base.numbers["duration_s"] = dur;
+        const double dur = p.type == "sleep" ? 4 * 3600.0 : 20.0;  // sleep's turns come a few per hour
+        std::vector<SegmentSpec> contexts(1);
+        contexts[0].type = p.type;
+        contexts[0].numbers["duration_s"] = dur;
+        for (const auto& o : p.params)
+            if (o.kind == "word")
+                for (const auto& c : o.choices) {
+                    SegmentSpec s = contexts[0];
+                    s.words[o.key] = c;
+                    contexts.push_back(s);
+                }
         for (const auto& k : p.params) {
             if (k.key == "duration_s") continue;
             CAPTURE(p.type);
             CAPTURE(k.key);
-            std::vector<SegmentSpec> changed;
+            std::vector<std::pair<std::string, double>> numbers;
+            std::vector<std::string> words;
             if (k.kind == "word") {
-                for (const auto& c : k.choices)
-                    if (c != k.default_) {
+                words = k.choices;
+            } else {
+                double d = 1.0;
+                try {
+                    if (!k.default_.empty()) d = std::stod(k.default_);
+                } catch (const std::exception&) {
+                    d = 10;  // "current" (the pose so far) and the like: any number is a change
+                }
+                for (double v : {d * 1.2, d * 0.8, d + 0.5, d - 0.5, d + 5, d - 5, d * 3}) numbers.push_back({k.key, v});
+            }
+            bool acted = false;
+            std::string silent_in;  // the last change that was accepted and did nothing
+            for (SegmentSpec ctx : contexts) {
+                for (int drop_duration = 0; drop_duration < 2 && !acted; ++drop_duration) {
+                    SegmentSpec base = ctx;
+                    if (drop_duration) base.numbers.erase("duration_s");
+                    std::vector<SegmentSpec> changed;
+                    for (const auto& w : words)
+                        if (!base.words.count(k.key) || base.words[k.key] != w) {
+                            SegmentSpec s = base;
+                            s.words[k.key] = w;
+                            changed.push_back(s);
+                        }
+                    for (const auto& [key, v] : numbers) {
                         SegmentSpec s = base;
-                        s.words[k.key] = c;
+                        s.numbers[key] = v;
                         changed.push_back(s);
                     }
-            } else {
-                const double d = k.default_.empty() ? 1.0 : std::stod(k.default_);
-                for (double v : {d * 1.2, d * 0.8, d + 0.5, d - 0.5, d + 5, d - 5}) {
-                    SegmentSpec s = base;
-                    s.numbers[k.key] = v;
-                    changed.push_back(s);
-                }
-            }
-            bool acted = false, refused_all = true;
-            std::string why;
-            for (const auto& s : changed) {
-                try {
-                    const double diff = trajectory_difference(base, s, dur);
-                    refused_all = false;
-                    if (diff > 1e-9) acted = true;
-                } catch (const std::exception& e) {
-                    why = e.what();
+                    for (const auto& s : changed) {
+                        try {
+                            if (trajectory_difference(base, s, dur) > 1e-9) acted = true;
+                            else silent_in = fmt_spec(s);
+                        } catch (const std::exception&) {
+                            // refused (out of range, not applicable, or the base itself invalid)
+                        }
+                        if (acted) break;
+                    }
                 }
                 if (acted) break;
             }
-            CAPTURE(why);
-            CHECK((acted || refused_all));
-            if (!acted) WARN_MESSAGE(false, p.type << "." << k.key << " did not act");
+            CAPTURE(silent_in);
+            CHECK(acted);
         }
     }
 }

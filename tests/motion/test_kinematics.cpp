@@ -61,11 +61,13 @@ TEST_CASE("motion: kinematic identities hold for every primitive with a lever ar
             check_profile({tilt, r}, wf);
         }
     for (const char* pl : {"waist", "wrist", "ankle"})
-        for (const char* side : {"left", "right"})
-            check_profile({seg("static", {{"duration_s", 2}}), seg("walk", {{"duration_s", 12}, {"cadence_spm", 112}},
-                                                                    {{"placement", pl}, {"side", side}}),
-                           seg("static", {{"duration_s", 2}})},
-                          pl);
+        for (const char* side : {"left", "right"}) {
+            // side applies to the wrist and ankle only (refused at the waist).
+            if (std::string(pl) == "waist" && std::string(side) == "right") continue;
+            auto w = seg("walk", {{"duration_s", 12}, {"cadence_spm", 112}}, {{"placement", pl}});
+            if (std::string(pl) != "waist") w.words["side"] = side;
+            check_profile({seg("static", {{"duration_s", 2}}), w, seg("static", {{"duration_s", 2}})}, pl);
+        }
     check_profile({seg("static", {{"duration_s", 1}}), seg("sit_to_stand"), seg("static", {{"duration_s", 1}}),
                    seg("stand_to_sit"), seg("lie_down", {}, {{"posture", "left"}}), seg("get_up")},
                   "postures");

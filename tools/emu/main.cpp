@@ -66,9 +66,13 @@ void print_table(const nlohmann::ordered_json& s, const nlohmann::ordered_json& 
     }
     if (s.contains("pc") && s["pc"].contains("source")) {
         const auto& pc = s["pc"];
-        std::printf("  PC decoded      %10llu ticks from %s   %s   rates %.2f / %.2f Hz (accel / gyro)\n",
+        // A rate is null when that sensor gave no samples (not measured).
+        const auto rate = [&](const char* k) {
+            return pc.contains(k) && pc[k].is_number() ? fmt::format("{:.2f}", pc[k].get<double>()) : std::string("n/a");
+        };
+        std::printf("  PC decoded      %10llu ticks from %s   %s   rates %s / %s Hz (accel / gyro)\n",
                     static_cast<unsigned long long>(pc["ticks"].get<std::uint64_t>()), pc["source"].get<std::string>().c_str(),
-                    pc["clean"].get<bool>() ? "clean" : "DAMAGED", pc.value("accel_rate_hz", 0.0), pc.value("gyro_rate_hz", 0.0));
+                    pc["clean"].get<bool>() ? "clean" : "DAMAGED", rate("accel_rate_hz").c_str(), rate("gyro_rate_hz").c_str());
     } else if (s.contains("pc") && s["pc"].contains("error")) {
         std::printf("  PC side         failed: %s\n", s["pc"]["error"].get<std::string>().c_str());
     }

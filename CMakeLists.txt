@@ -26,6 +26,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(doctest REQUIRED)
+find_package(ZLIB REQUIRED)  # data/broad/*.cols.gz (tools/host/broad_columns.cpp)
 
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
 

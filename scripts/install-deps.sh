@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libfmt-dev libyaml-cpp-dev        # maths, formatting, scenario files
   libcli11-dev nlohmann-json3-dev doctest-dev    # command line, JSON outputs, unit tests
   gnuplot-nox                                    # emu plot: PNG figures of a run
+  zlib1g-dev                                     # the BROAD trials in data/broad (.cols.gz)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -24,7 +24,7 @@ doctest_discover_tests(emu_tests
 file(GLOB_RECURSE EMU_HOST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/*.cpp)
 add_executable(emu_host_tests ${EMU_HOST_TEST_SOURCES})
 target_include_directories(emu_host_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(emu_host_tests PRIVATE emu_host doctest::doctest)
+target_link_libraries(emu_host_tests PRIVATE emu_host doctest::doctest ZLIB::ZLIB)  # zlib: test_broad writes .cols.gz
 target_compile_definitions(emu_host_tests PRIVATE
   EMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   EMU_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"

@@ -319,3 +319,59 @@ TEST_CASE("cli: emu results regenerates docs/results.md and the seed_board calib
         CHECK(read_file(dir / "results" / png) == read_file(src / "docs" / "results" / png));
     fs::remove_all(dir);
 }
+
+TEST_CASE("cli: emu results without data/broad fails before any run and writes no report") {
+    // A report with "(not run: ...)" holes is no report: the missing input is named, exit 2.
+    const fs::path root = scratch() / "root-without-data";
+    fs::remove_all(root);
+    fs::create_directories(root / "scenarios");
+    std::ofstream(root / "scenarios" / "cmg_roll.yaml") << "name: cmg_roll\n";
+    const auto r = run_emu("results --root " + root.string() + " --out " + (root / "results.md").string() +
+                           " --calibration-out " + (root / "cal.json").string());
+    CAPTURE(r.output);
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find("data/broad/10_undisturbed_slow_translation_A.cols.gz is missing") != std::string::npos);
+    CHECK(r.output.find("git checkout -- data/broad") != std::string::npos);
+    CHECK(r.output.find("running") == std::string::npos);  // failed before the minute of runs
+    CHECK_FALSE(fs::exists(root / "results.md"));
+    CHECK_FALSE(fs::exists(root / "cal.json"));
+    fs::remove_all(root);
+}
+
+TEST_CASE("cli: emu score --broad runs the shipped trials: by number, all eight by default, both conditions") {
+    const fs::path dir = scratch() / "score-broad";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    // The binary finds data/broad from its own place in the clone, whatever the working folder.
+    auto rows_of = [&](const std::string& args) {
+        const auto r = run_emu("score " + args + " --filter accel --json " + (dir / "b.json").string());
+        CAPTURE(r.output);
+        REQUIRE(r.exit_code == 0);
+        std::ifstream f(dir / "b.json");
+        return nlohmann::json::parse(f);
+    };
+    const auto one = rows_of("--broad 10");
+    REQUIRE(one.size() == 2);
+    CHECK(one[0]["trial"] == "10_undisturbed_slow_translation_A");
+    CHECK(one[0]["device_like"] == false);
+    CHECK(one[1]["device_like"] == true);
+    CHECK(one[1]["rate_hz"] == 100.0);
+    // A file is still accepted, and gives the same numbers as the trial's number.
+    const auto file = rows_of("--broad " + std::string(EMU_SOURCE_DIR) + "/data/broad/10_undisturbed_slow_translation_A.cols.gz");
+    CHECK(file == one);
+    const auto all = rows_of("--broad");
+    REQUIRE(all.size() == 16);
+    const char* expected[] = {"03", "07", "09", "10", "12", "15", "25", "27"};
+    for (std::size_t k = 0; k < 16; ++k) {
+        CAPTURE(k);
+        CHECK(all[k]["trial"].get<std::string>().rfind(expected[k / 2], 0) == 0);
+        CHECK(all[k]["device_like"] == (k % 2 == 1));
+        CHECK(all[k]["inclination_rmse_deg"].get<double>() > 0);
+    }
+    const auto bad = run_emu("score --broad 99");
+    CAPTURE(bad.output);
+    CHECK(bad.exit_code == 2);
+    CHECK(bad.output.find("--broad 99: no such file, and not a shipped trial") != std::string::npos);
+    CHECK(bad.output.find("27_disturbed_phone_vibration_B") != std::string::npos);
+    fs::remove_all(dir);
+}

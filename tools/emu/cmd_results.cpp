@@ -34,7 +34,7 @@ using Json = nlohmann::ordered_json;
 constexpr const char* kHelp =
     "Regenerates docs/results.md: the seed's calibration tables (5.2, 5.3) and CMG figures (Table 6.1)\n"
     "reproduced by running the seed's experiments on the emulator, every fusion filter scored on them,\n"
-    "and every filter's inclination error on the BROAD recordings (../shared/data/broad). Also writes\n"
+    "and every filter's inclination error on the BROAD recordings (ROOT/data/broad). Also writes\n"
     "the calibration it measured (default scenarios/calibration/seed_board.json), which the shipped\n"
     "scenarios with the seed_board preset use. Takes about a minute.\n\n"
     "Examples:\n"
@@ -128,6 +128,18 @@ HostCommand add_results_command(CLI::App& app) {
                 std::fprintf(stderr, "emu results: %s has no scenarios/cmg_roll.yaml: run it from the repository's root or "
                                      "give --root\n", root.c_str());
                 return 2;
+            }
+            // Every input is checked before the minute of runs: a report with a hole is no report.
+            const fs::path broad = root / "data" / "broad";
+            const char* trials[] = {"10_undisturbed_slow_translation_A", "12_undisturbed_slow_translation_C"};
+            for (const char* name : trials) {
+                const std::string file = host::broad_trial_file(broad.string(), name);
+                if (!fs::exists(file)) {
+                    std::fprintf(stderr, "emu results: %s is missing: it is part of the repository (git checkout -- "
+                                         "data/broad restores it); run emu results from the repository's root or give "
+                                         "--root\n", file.c_str());
+                    return 2;
+                }
             }
             const fs::path out = opt->out.empty() ? root / "docs" / "results.md" : fs::path(opt->out);
             const fs::path cal_out =
@@ -232,30 +244,24 @@ HostCommand add_results_command(CLI::App& app) {
 
             // 3. BROAD.
             md += "## 3. Real data: the BROAD trials\n\n";
-            md += "Two trials of the BROAD benchmark (Laidig et al., Data 6(7) 2021; ../shared/data/broad/README.md) with "
+            md += "Two trials of the BROAD benchmark (Laidig et al., Data 6(7) 2021, CC BY 4.0; data/broad/README.md) with "
                   "optical ground truth. Inclination RMSE in degrees over the rows the dataset counts (moving = 1, no "
                   "occlusion), each filter at its defaults (the same as in the emulator runs), at the recording's "
                   "285.714 Hz and resampled to 100 Hz and quantised like the device's sensors (1/4096 g, 1/131 °/s, "
                   "±2 g, ±250 °/s).\n\n";
-            const fs::path broad = root / ".." / "shared" / "data" / "broad";
-            const char* trials[] = {"10_undisturbed_slow_translation_A.csv", "12_undisturbed_slow_translation_C.csv"};
-            if (!fs::exists(broad / trials[0])) {
-                md += fmt::format("(not run: {} is missing)\n", (broad / trials[0]).string());
-            } else {
-                md += "| filter | trial 10, 285.7 Hz | trial 10, 100 Hz device | trial 12, 285.7 Hz | trial 12, 100 Hz device |\n";
-                md += "|---|---|---|---|---|\n";
-                std::vector<host::BroadTrial> t;
-                for (const char* name : trials) {
-                    std::fprintf(stderr, "emu results: BROAD %s\n", name);
-                    t.push_back(host::read_broad((broad / name).string()));
-                }
-                for (const auto& fi : host::filter_registry()) {
-                    md += "| " + fi.name;
-                    for (const auto& trial : t)
-                        for (bool device : {false, true})
-                            md += " | " + f(host::run_broad(trial, fi.name, host::FilterParams{}, device).score.inclination_rmse_deg, 3);
-                    md += " |\n";
-                }
+            md += "| filter | trial 10, 285.7 Hz | trial 10, 100 Hz device | trial 12, 285.7 Hz | trial 12, 100 Hz device |\n";
+            md += "|---|---|---|---|---|\n";
+            std::vector<host::BroadTrial> t;
+            for (const char* name : trials) {
+                std::fprintf(stderr, "emu results: BROAD %s\n", name);
+                t.push_back(host::read_broad(host::broad_trial_file(broad.string(), name)));
+            }
+            for (const auto& fi : host::filter_registry()) {
+                md += "| " + fi.name;
+                for (const auto& trial : t)
+                    for (bool device : {false, true})
+                        md += " | " + f(host::run_broad(trial, fi.name, host::FilterParams{}, device).score.inclination_rmse_deg, 3);
+                md += " |\n";
             }
             md += "\n";
             std::ofstream o(out);

@@ -1,6 +1,6 @@
 // `emu score`: compares orientation.csv with truth.csv (tools/host/metrics.hpp,
 // docs/metrics.md), or runs filters on BROAD trials and scores their inclination
-// (tools/host/broad.hpp).
+// (tools/host/broad.hpp): by default the eight shipped in data/broad, in both conditions.
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "broad_data.hpp"
 #include "host_commands.hpp"
 #include "tools/host/broad.hpp"
 #include "tools/host/metrics.hpp"
@@ -26,9 +27,13 @@ constexpr const char* kHelp =
     "Examples:\n"
     "  emu score out/walk/orientation.csv out/walk/truth.csv\n"
     "  emu score o.csv truth.csv --from-s 2 --json score.json      skip the first 2 s\n"
-    "  emu score --broad ../shared/data/broad/10_undisturbed_slow_translation_A.csv\n"
-    "        every filter on a BROAD trial, at its own rate and at 100 Hz quantised as the device\n"
-    "  emu score --broad A.csv C.csv --filter gekf --filter madgwick --param beta=0.1 --json broad.json\n";
+    "  emu score --broad --filter gekf\n"
+    "        gekf on the eight BROAD trials in data/broad, at their own rate and at 100 Hz as the device\n"
+    "        records them (resampled, clipped to +-2 g / +-250 deg/s, quantised)\n"
+    "  emu score --broad 10 12                     every filter on trials 10 and 12 (number or name)\n"
+    "  emu score --broad data/broad/10_undisturbed_slow_translation_A.cols.gz my_trial.csv\n"
+    "        files: a data/broad .cols.gz or a CSV with the BROAD columns (docs/metrics.md)\n"
+    "  emu score --broad 10 --filter gekf --filter madgwick --param beta=0.1 --json broad.json\n";
 
 struct Options {
     std::string est, truth, json;
@@ -49,7 +54,7 @@ void print_angle(const char* name, const host::AngleStats& a) {
 
 int run_truth(const Options& o) {
     if (o.est.empty() || o.truth.empty())
-        throw std::invalid_argument("expected ORIENTATION.csv TRUTH.csv, or --broad FILE (see emu score --help)");
+        throw std::invalid_argument("expected ORIENTATION.csv TRUTH.csv, or --broad [TRIAL...] (see emu score --help)");
     const auto est = host::read_orientation_csv(o.est);
     const auto truth = host::read_truth_csv(o.truth);
     const host::OrientationScore s = host::score_orientation(est, truth, o.from_s);
@@ -69,6 +74,7 @@ int run_truth(const Options& o) {
 }
 
 int run_broad(const Options& o) {
+    const std::vector<std::string> files = resolve_broad_args(o.broad);
     std::vector<std::string> filters = o.filters;
     if (filters.empty() || (filters.size() == 1 && filters[0] == "all")) {
         filters.clear();
@@ -86,9 +92,13 @@ int run_broad(const Options& o) {
     nlohmann::ordered_json j = nlohmann::ordered_json::array();
     std::printf("emu score --broad: inclination error over the rows with moving = 1 and truth (BROAD README)\n");
     std::printf("  %-42s %-14s %10s %12s %12s\n", "trial", "filter", "rate", "rmse_deg", "max_deg");
-    for (const auto& path : o.broad) {
+    for (const auto& path : files) {
         const host::BroadTrial trial = host::read_broad(path);
-        const std::string name = path.substr(path.find_last_of('/') + 1);
+        // The trial's name: the file's, less .cols.gz or .csv.
+        std::string name = path.substr(path.find_last_of('/') + 1);
+        for (const std::string ext : {".cols.gz", ".csv"})
+            if (name.size() > ext.size() && name.compare(name.size() - ext.size(), ext.size(), ext) == 0)
+                name.resize(name.size() - ext.size());
         for (const bool device : {false, true})
             for (const auto& f : filters) {
                 // --param applies to every filter that has a parameter of that name.
@@ -126,12 +136,15 @@ HostCommand add_score_command(CLI::App& app) {
     c.sub->add_option("truth", o->truth, "truth.csv from emu run (q_nb at 100 Hz)");
     c.sub->add_option("--json", o->json, "also write the numbers as JSON");
     c.sub->add_option("--from-s", o->from_s, "score only estimates at t_s >= this (skip convergence)");
-    c.sub->add_option("--broad", o->broad, "BROAD trial CSV(s): run filters on them and score inclination");
+    auto* broad = c.sub->add_option("--broad", o->broad,
+                                    "BROAD trials: run filters on them and score inclination; a file, a shipped "
+                                    "trial's number or name, or none for all eight in data/broad");
+    broad->expected(0, -1);
     c.sub->add_option("--filter,-f", o->filters, "with --broad: filter(s) to run, repeatable; default all");
     c.sub->add_option("--param,-p", o->params, "with --broad: name=value for every filter that has it");
-    c.run = [o] {
+    c.run = [o, broad] {
         try {
-            return o->broad.empty() ? run_truth(*o) : run_broad(*o);
+            return broad->count() == 0 ? run_truth(*o) : run_broad(*o);
         } catch (const std::exception& e) {
             std::fprintf(stderr, "emu score: %s\n", e.what());
             return 2;

@@ -5,14 +5,26 @@
 
 #include <fmt/format.h>
 
+#include "tools/host/broad_columns.hpp"
 #include "tools/host/csv.hpp"
 #include "tools/host/quat.hpp"
 #include "tools/host/units.hpp"
 
 namespace emu::host {
 
+const std::vector<std::string>& broad_trials() {
+    static const std::vector<std::string> names = {
+        "03_undisturbed_slow_rotation_C",    "07_undisturbed_fast_rotation_B",
+        "09_undisturbed_fast_rotation_with_breaks_B", "10_undisturbed_slow_translation_A",
+        "12_undisturbed_slow_translation_C", "15_undisturbed_fast_translation_A",
+        "25_disturbed_tapping_B",            "27_disturbed_phone_vibration_B"};
+    return names;
+}
+
+std::string broad_trial_file(const std::string& dir, const std::string& name) { return dir + "/" + name + ".cols.gz"; }
+
 BroadTrial read_broad(const std::string& path) {
-    const CsvTable t = read_csv(path);
+    const CsvTable t = is_gzip_file(path) ? read_broad_columns(path) : read_csv(path);
     const std::size_t it = t.column("t_s"), ax = t.column("ax_g"), ay = t.column("ay_g"), az = t.column("az_g"),
                       gx = t.column("gx_dps"), gy = t.column("gy_dps"), gz = t.column("gz_dps"), iw = t.column("qw"),
                       ix = t.column("qx"), iy = t.column("qy"), iz = t.column("qz"), im = t.column("moving");

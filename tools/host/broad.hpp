@@ -1,6 +1,7 @@
-// The BROAD benchmark trials (../shared/data/broad/README.md; Laidig, Caruso, Cereatti & Seel,
-// "BROAD — A Benchmark for Robust Inertial Orientation Estimation", Data 6(7), 2021): real IMU
-// data with optical ground truth, used to score the filters on motion we did not generate.
+// The BROAD benchmark trials (data/broad/README.md; Laidig, Caruso, Cereatti & Seel, "BROAD — A
+// Benchmark for Robust Inertial Orientation Estimation", Data 6(7), 2021, CC BY 4.0): real IMU
+// data with optical ground truth, used to score the filters on motion we did not generate. The
+// eight development trials ship in the repository as data/broad/*.cols.gz.
 //
 // The file's IMU columns are in the sensor's own frame and read +1 g on the up axis at rest, the
 // same convention as imu.csv (sensor axes S). Its truth quaternion maps the sensor frame to an
@@ -32,8 +33,16 @@ struct BroadTrial {
     std::vector<bool> moving;    // the README's moving flag
 };
 
-// Reads a BROAD CSV (t_s, ax_g..gz_dps, qw..qz, moving by name). Throws CsvError naming the
-// file and row on a bad file, a non-finite IMU value or a time that does not increase.
+// The eight trials in data/broad (their names without .cols.gz), in the README's order.
+const std::vector<std::string>& broad_trials();
+
+// DIR/NAME.cols.gz: a shipped trial's file.
+std::string broad_trial_file(const std::string& dir, const std::string& name);
+
+// Reads a BROAD trial: a data/broad .cols.gz (tools/host/broad_columns.hpp; told by its gzip
+// bytes) or a CSV with the same columns (t_s, ax_g..gz_dps, qw..qz, moving by name), which give
+// the same doubles. Throws CsvError naming the file and row on a bad file, a non-finite IMU
+// value or a time that does not increase.
 BroadTrial read_broad(const std::string& path);
 
 // The rows the README scores (moving = 1 and no nan), as q_nb of the body frame under `mount`.

@@ -13,7 +13,7 @@ script stops with an error if they differ. The output is deterministic (gzip wit
 no time stamp), so re-running it on the same input gives the same bytes as committed.
 
 Only these eight trials: the others of the dataset are the ones the project is judged on and
-must not be tuned on (../shared/data/broad/README.md).
+must not be tuned on (data/broad/README.md).
 """
 import argparse
 import gzip

@@ -176,14 +176,21 @@ TEST_CASE("checks: interrupt latency and nesting are measured and can fail") {
 
 namespace {
 
-// Tick numbers of the gyro region, walked as docs/formats.md says (independently of emu).
-std::vector<std::uint32_t> gyro_ticks(const fs::path& flash_bin) {
+// Tick numbers of the gyro region, walked as docs/formats.md says (independently of emu); a
+// gap record (A6) is stepped over and counted in *gaps.
+std::vector<std::uint32_t> gyro_ticks(const fs::path& flash_bin, int* gaps = nullptr) {
     std::ifstream f(flash_bin, std::ios::binary);
     std::vector<std::uint8_t> img((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
     std::vector<std::uint32_t> ticks;
     for (std::size_t at = 0; at + 6 <= 0x400000 && at + 6 <= img.size();) {
         const std::uint8_t* b = &img[at];
-        if (b[0] != 0xA5 || ((b[0] + b[1] + b[2] + b[3] + b[4] + b[5]) & 0xFF) != 0) break;
+        const bool sums = ((b[0] + b[1] + b[2] + b[3] + b[4] + b[5]) & 0xFF) == 0;
+        if (b[0] == 0xA6 && sums) {
+            if (gaps) ++*gaps;
+            at += 6;
+            continue;
+        }
+        if (b[0] != 0xA5 || !sums) break;
         ticks.push_back((std::uint32_t(b[1]) << 16) | (std::uint32_t(b[2]) << 8) | b[3]);
         at += 6 * (1 + (b[4] & 0x7F));
     }
@@ -201,10 +208,13 @@ TEST_CASE("checks: a supply dropout resets the device, the seed's erase-at-start
     const auto keep = run_walk(dropout, 0);
     CHECK(keep["cpu"]["resets"] == 1);
     CHECK(keep["checks"]["brown_outs"]["value"] == 1);
-    const auto kept = gyro_ticks(out / "flash.bin");
-    // 20 ticks before the dropout, more after the restart, numbered on without a gap or repeat.
+    int gaps = 0;
+    const auto kept = gyro_ticks(out / "flash.bin", &gaps);
+    // 20 ticks before the dropout, more after the restart, numbered on without a gap or repeat,
+    // and two gap records (formats.md): walk's `r` at 0.5 s, and the restart (unknown length).
     REQUIRE(kept.size() > 22);
     for (std::size_t i = 0; i < kept.size(); ++i) CHECK(kept[i] == i);
+    CHECK(gaps == 2);
 
     const auto lose = run_walk(dropout + " --firmware logger_seed_erase", 0);
     CHECK(lose["cpu"]["resets"] == 1);

@@ -2,9 +2,10 @@
 
 #include "i2c2.h"
 
-/* CTRL_REG1.ACTIVE = 0, every other bit as it is: while ACTIVE only that bit may change
- * (MMA8451Q datasheet, register map note: the other CTRL_REG1 bits are writable in STANDBY
- * only), so a plain 0x00 would be a write the part partly ignores. */
+/* CTRL_REG1.ACTIVE = 0, every other bit as it is. A write that clears ACTIVE is taken whole
+ * (datasheet register-map note: "Except for STANDBY mode selection", the other CTRL_REG1 bits
+ * are writable in STANDBY only; Linux mma8452_standby() and Adafruit write 0x00), so a plain
+ * 0x00 would do too; keeping the other bits changes the data rate only when mma_config asks. */
 int mma_standby(void) {
     uint8_t c1 = 0;
     int ok = i2c2_read_regs(MMA_ADDR, 0x2A, &c1, 1);

@@ -13,7 +13,6 @@ target_link_libraries(emu_tests PRIVATE emu_sim doctest::doctest)
 target_compile_definitions(emu_tests PRIVATE
   EMU_FIRMWARE_DIR="${EMU_FIRMWARE_OUTPUT_DIRECTORY}"
   EMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  EMU_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   EMU_BINARY="$<TARGET_FILE:emu>")
 add_dependencies(emu_tests emu_firmware_all)
 
@@ -29,7 +28,6 @@ target_include_directories(emu_host_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_
 target_link_libraries(emu_host_tests PRIVATE emu_host doctest::doctest ZLIB::ZLIB)  # zlib: test_broad writes .cols.gz
 target_compile_definitions(emu_host_tests PRIVATE
   EMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  EMU_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   EMU_BINARY="$<TARGET_FILE:emu>")
 doctest_discover_tests(emu_host_tests TEST_PREFIX "host/" ADD_LABELS 1)
 

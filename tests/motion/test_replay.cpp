@@ -6,7 +6,10 @@
 #include <fstream>
 #include <unistd.h>
 
+#include <fmt/format.h>
+
 #include "motion_helpers.hpp"
+#include "tools/host/broad_columns.hpp"
 
 using namespace emu::motion;
 using namespace motion_test;
@@ -106,10 +109,19 @@ TEST_CASE("motion: replay of gyro and accelerometer only integrates the rate fro
 }
 
 TEST_CASE("motion: replay loads a BROAD recording and reads about +1 g at rest") {
-    const std::string file = std::string(EMU_SHARED_DIR) + "/data/broad/10_undisturbed_slow_translation_A.csv";
-    if (!std::ifstream(file)) {
-        MESSAGE("BROAD data not present; skipped");
-        return;
+    // The repository's copy of trial 10 (data/broad, .cols.gz), unpacked into the CSV replay
+    // reads - exactly the recording's digits (tools/host/broad_columns.hpp).
+    const emu::host::CsvTable t = emu::host::read_broad_columns(std::string(EMU_SOURCE_DIR) +
+                                                                "/data/broad/10_undisturbed_slow_translation_A.cols.gz");
+    const std::string file = temp_dir() + "/10.csv";
+    {
+        std::ofstream o(file);
+        for (std::size_t c = 0; c < t.columns.size(); ++c) o << (c ? "," : "") << t.columns[c];
+        o << "\n";
+        for (const auto& r : t.rows) {
+            for (std::size_t c = 0; c < r.size(); ++c) o << (c ? "," : "") << fmt::format("{:.17g}", r[c]);
+            o << "\n";
+        }
     }
     const auto rep = make_profile({seg("replay", {{"duration_s", 30}}, {{"file", file}, {"orientation", "sensor_enu"}})},
                                   Mount{}, 1);

@@ -377,6 +377,8 @@ void Cpu::dispatch(int irq, int priority) {
     last_read_addr_ = 0xFFFF;
     auto& s = stats_.isr[name];
     if (s.count == 0) s.first = t0;
+    if (s.count == 0 || s.start != stats_.resets) s.first_per_start.push_back(t0);
+    s.start = stats_.resets;
     ++s.count;
     s.total += t1 - t0;
     if (t1 - t0 > s.max) s.max = t1 - t0;

@@ -64,6 +64,10 @@ public:
     struct IsrStats {
         std::uint64_t count = 0;
         sc_core::sc_time first;  // entry of the first one
+        // Entry of the first one after each start (power-on, then each reset that was followed
+        // by one), in time order: where a restarted firmware's time base begins.
+        std::vector<sc_core::sc_time> first_per_start;
+        std::uint64_t start = 0;  // Stats::resets when the last one ran
         sc_core::sc_time total, max;  // inclusive of nested ISRs
         // Latency: request pending and enabled (Intc::pending_since) -> first ISR instruction,
         // so it includes the 3-Tcy entry, a wake from Sleep, a DISI window and any ISR of

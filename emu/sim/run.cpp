@@ -186,7 +186,11 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     const auto pc0 = std::chrono::steady_clock::now();
     if (spec.board == BoardKind::imu && spec.analysis) {
         host::PipelineOptions po = spec.pipeline;
-        if (cs.isr.count("T1")) po.fallback_offset_s = cs.isr.at("T1").first.to_seconds();
+        if (cs.isr.count("T1")) {
+            po.fallback_offset_s = cs.isr.at("T1").first.to_seconds();
+            const auto& f = cs.isr.at("T1").first_per_start;
+            for (std::size_t i = 1; i < f.size(); ++i) po.restart_first_tick_s.push_back(f[i].to_seconds());
+        }
         try {
             const auto pj = host::run_pipeline(staging_dir, po);
             for (const auto& [k, v] : pj.items()) s[k] = v;

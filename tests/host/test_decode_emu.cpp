@@ -258,3 +258,32 @@ TEST_CASE("decode (emulator): a bit flip in old tick 100 - the firmware, its rea
     CHECK(s["flash"]["gyro"]["damaged"] == true);
     CHECK(s["flash"]["gyro"]["gap_records"] == 1);
 }
+
+TEST_CASE("decode (emulator): a 5 s supply dropout is a gap the PC sees - its own segment, aligned and fused on its own") {
+    // The issue's case: 5 s without supply at 20.05 s of walk.yaml. The restart leaves a gap
+    // record of unknown length (formats.md); emu run aligns the second segment with the truth
+    // by itself (the 5 s and the boot) and starts the filter again there instead of
+    // integrating across the hole.
+    const Run run("scenarios/walk.yaml", "--set duration_s=40 --set 'device.battery.dropouts=[{at_s: 20.05, duration_s: 5}]'",
+                  "dropout5");
+    std::ifstream sf(run.dir + "/summary.json");
+    const auto s = nlohmann::json::parse(sf);
+    CHECK(s["pc"]["clean"] == false);
+    REQUIRE(s["pc"]["segments"].size() == 2);
+    const auto& second = s["pc"]["segments"][1];
+    CHECK(second["time_offset_from"] == "gyro correlation");
+    CHECK(second["time_offset_s"].get<double>() - s["pc"]["segments"][0]["time_offset_s"].get<double>() ==
+          doctest::Approx(5.07).epsilon(0.01));
+    // No estimate inside the hole: orientation.csv jumps from before the cut to after the restart.
+    std::ifstream of(run.dir + "/orientation.csv");
+    std::string line;
+    std::getline(of, line);
+    std::size_t inside = 0, rows = 0;
+    while (std::getline(of, line)) {
+        const double t = std::stod(line.substr(0, line.find(',')));
+        inside += t > 20.2 && t < 25.0;
+        ++rows;
+    }
+    CHECK(rows > 3000);
+    CHECK(inside == 0);
+}

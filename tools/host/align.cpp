@@ -34,7 +34,9 @@ bool truth_at(const RateTruth& tr, double t, Eigen::Vector3d& out) {
     return true;
 }
 
-// Normalised correlation of the decoded rate with the truth shifted by `offset`.
+// Normalised correlation of the decoded rate with the truth shifted by `offset`, over the
+// window's samples that the truth covers: at least 90 % of them, so that a lag which pushes
+// most of the window past the truth's end cannot win on the few samples left.
 double correlation(const std::vector<const ImuSample*>& s, const RateTruth& tr, double offset) {
     double xy = 0, xx = 0, yy = 0;
     std::size_t n = 0;
@@ -46,7 +48,7 @@ double correlation(const std::vector<const ImuSample*>& s, const RateTruth& tr, 
         yy += g.squaredNorm();
         ++n;
     }
-    if (n < 10 || xx <= 0 || yy <= 0) return -std::numeric_limits<double>::infinity();
+    if (n < 10 || 10 * n < 9 * s.size() || xx <= 0 || yy <= 0) return -std::numeric_limits<double>::infinity();
     return xy / std::sqrt(xx * yy);
 }
 

@@ -1,6 +1,7 @@
 #include "tools/host/pipeline.hpp"
 
 #include <cmath>
+#include <optional>
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -142,6 +143,7 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     // kMaxRestartGap_s later (the gap is not negative); with too little rotation to tell, it keeps
     // the previous offset (the gap taken as zero).
     ImuSeries aligned = shift_time(parts.front(), off.offset_s);
+    std::vector<ImuSeries> shifted{aligned};  // each segment on the truth's clock, for fusing apart
     Json segs = Json::array();
     double prev = off.offset_s;
     for (std::size_t i = 0; i < log.segments.size(); ++i) {
@@ -149,7 +151,25 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
         TimeOffset so = off;
         if (i > 0) {
             so = TimeOffset{prev, std::nan(""), false};
-            if (have_truth && !parts[i].samples.empty() && !rt.t_s.empty()) {
+            // The first Timer1 interrupt of the restart that began this segment, when the
+            // emulator says: the first later than the previous segment's end on the truth's clock.
+            std::optional<double> restart;
+            if (!parts[i - 1].samples.empty())
+                for (const double t : o.restart_first_tick_s)
+                    if (t > parts[i - 1].samples.back().t_s + prev) {
+                        restart = t;
+                        break;
+                    }
+            if (restart) {
+                // As the first segment's fallback (PipelineOptions::fallback_offset_s).
+                const double guess = *restart - (log.tick_time_s(sg.first_tick) - kTickPeriod_s);
+                so = TimeOffset{guess, std::nan(""), false};
+                if (have_truth && !parts[i].samples.empty() && !rt.t_s.empty()) {
+                    // Within 0.15 s of it (the ISR's phase, the sensors' start): no stride to confuse.
+                    const TimeOffset c = estimate_time_offset(parts[i], rt, guess, 0.15, kSegmentAnalysis_s);
+                    if (c.from_correlation) so = c;
+                }
+            } else if (have_truth && !parts[i].samples.empty() && !rt.t_s.empty()) {
                 // The gap is at least 0 and at most what is left of the truth after the segment's start.
                 const double g = std::min(kMaxRestartGap_s, rt.t_s.back() - (parts[i].samples.front().t_s + prev));
                 if (g > 0) {
@@ -157,9 +177,15 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
                     if (!so.from_correlation) so = TimeOffset{prev, std::nan(""), false};
                 }
             }
-            const ImuSeries sh = shift_time(parts[i], so.offset_s);
+            ImuSeries sh = shift_time(parts[i], so.offset_s);
+            ImuSeries kept = sh;
+            kept.samples.clear();
             for (const auto& x : sh.samples)  // rows stay in time order
-                if (aligned.samples.empty() || x.t_s > aligned.samples.back().t_s) aligned.samples.push_back(x);
+                if (aligned.samples.empty() || x.t_s > aligned.samples.back().t_s) {
+                    aligned.samples.push_back(x);
+                    kept.samples.push_back(x);
+                }
+            shifted.push_back(kept);
             prev = so.offset_s;
         }
         segs.push_back({{"first_tick", sg.first_tick},
@@ -168,7 +194,8 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
                         {"time_offset_s", so.offset_s},
                         {"time_offset_from", so.from_correlation ? "gyro correlation"
                                              : i == 0            ? "first Timer1 interrupt"
-                                                                 : "previous segment (gap taken as zero)"},
+                                             : so.offset_s != prev ? "first Timer1 interrupt after the restart"
+                                                                   : "previous segment (gap taken as zero)"},
                         {"time_offset_corr", number_or_null(so.corr)}});
     }
     pc["segments"] = segs;
@@ -182,10 +209,21 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
         return out;
     }
 
-    const auto est = fuse(imu, o.filter, o.params, o.mount);
+    // Each segment is fused on its own: across a restart nothing is known of the motion, so a
+    // filter starts again from the accelerometer's tilt rather than integrate over the hole.
+    const auto fuse_segments = [&](const std::string& filter, const FilterParams& params) {
+        std::vector<OrientationSample> all;
+        for (const auto& part : shifted) {
+            if (part.samples.size() < 2) continue;
+            const auto e = fuse(part, filter, params, o.mount);
+            all.insert(all.end(), e.begin(), e.end());
+        }
+        return all;
+    };
+    const auto est = fuse_segments(o.filter, o.params);
     const bool p_trace = find_filter(o.filter).has_p_trace;
     write_orientation_csv((fs::path(dir) / "orientation.csv").string(), est, p_trace);
-    const auto gyro_only = fuse(imu, "gyro", FilterParams{}, o.mount);
+    const auto gyro_only = fuse_segments("gyro", FilterParams{});
     write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), gyro_only, false);
     pc["filter"] = o.filter;
     out["pc"] = pc;

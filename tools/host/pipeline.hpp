@@ -8,6 +8,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -27,6 +28,10 @@ struct PipelineOptions {
     // Truth time of the decoded time 0 when the rate correlation cannot tell (a still run):
     // the first Timer1 interrupt minus one tick period (the emulator knows when that was).
     double fallback_offset_s = 0;
+    // Truth time of the first Timer1 interrupt after each restart of the firmware (the emulator
+    // knows them): where the segment after an unknown gap begins, so that its alignment is a
+    // small search there, not a guess between the strides of a periodic motion. Empty: search.
+    std::vector<double> restart_first_tick_s;
     double score_from_s = 0;            // score estimates from this truth time on
 };
 

@@ -9,11 +9,15 @@
 #include "emu/board/test_devices.hpp"
 #include "models/chips/imu3000.hpp"
 #include "support/i2c_test_target.hpp"
+#include "support/imu3000_rig.hpp"
+#include "support/imu3000_stimulus.hpp"
 #include "support/mcu_harness.hpp"
 
 using namespace sc_core;
 using emu::chips::Imu3000;
 using namespace emu::chips::imu3000_reg;
+using emu::test::constant_rate;
+using emu::test::quiet;
 
 namespace {
 
@@ -76,17 +80,13 @@ struct Host {
     }
 };
 
-emu::ImuStimulus constant_rate(double x, double y, double z, double temp_c = 25.0) {
-    emu::ImuStimulus s;
-    s.angular_rate_dps = [=](double) { return Eigen::Vector3d(x, y, z); };
-    s.temperature_c = [=](double) { return temp_c; };
-    return s;
-}
-
-Imu3000::Config quiet() {
-    Imu3000::Config c;
-    c.noise_density_dps_rthz = 0.0;
-    return c;
+// DLPF 42 Hz (1 kHz internal rate), SMPLRT_DIV 9 -> 100 Hz, FIFO_EN = `fifo_en`, then USER_CTRL
+// FIFO_EN | FIFO_RST: the FIFO starts empty and takes one record every 10 ms.
+void start_fifo_100hz(Host& host, std::uint8_t fifo_en) {
+    host.write(0x68, DLPF_FS, {0x03});
+    host.write(0x68, SMPLRT_DIV, {9});
+    host.write(0x68, FIFO_EN, {fifo_en});
+    host.write(0x68, USER_CTRL, {UC_FIFO_EN | UC_FIFO_RST});
 }
 
 std::int16_t word(std::uint8_t h, std::uint8_t l) { return static_cast<std::int16_t>((h << 8) | l); }
@@ -298,17 +298,11 @@ TEST_CASE("imu3000: FIFO record order for every FIFO_EN combination") {
 }
 
 TEST_CASE("imu3000: the footer rule - leave one word, the footer comes out first on the next read") {
-    emu::test::McuHarness h;
-    auto stim = constant_rate(10.0, -20.0, 30.0);
-    emu::I2cBus bus("i2c2", h.diag);
-    Imu3000 g("gyro", h.diag, stim, quiet());
-    bus.add_target(&g);
-    Host host{bus, sc_time(2.5, SC_US), SC_ZERO_TIME};
+    emu::test::Imu3000Rig rig(constant_rate(10.0, -20.0, 30.0));
+    auto& h = rig.h;
+    Host host{rig.bus, sc_time(2.5, SC_US), SC_ZERO_TIME};
     h.run([&] {
-        host.write(0x68, DLPF_FS, {0x03});
-        host.write(0x68, SMPLRT_DIV, {9});
-        host.write(0x68, FIFO_EN, {0x71});  // GYRO X/Y/Z + FIFO_FOOTER: 8 bytes a sample
-        host.write(0x68, USER_CTRL, {UC_FIFO_EN | UC_FIFO_RST});
+        start_fifo_100hz(host, 0x71);  // GYRO X/Y/Z + FIFO_FOOTER: 8 bytes a sample
         const sc_time t0 = h.now();
         h.wait_until(t0 + sc_time(35, SC_MS));  // 3 samples
         auto c = host.read(0x68, FIFO_COUNTH, 2);
@@ -599,17 +593,12 @@ TEST_CASE("imu3000: same seed gives the same bytes, another seed other bytes") {
 // address inside the bank BANK_SEL selects (linux mpu3050_read_mem: BANK_SEL, MEM_START_ADDR,
 // bulk read at MEM_R_W; InvenSense mlsl.c inv_serial_read_mem refuses to cross a 256-byte bank).
 TEST_CASE("imu3000: MEM_R_W is a fixed-address port into the DMP memory banks and the OTP") {
-    emu::test::McuHarness h;
-    auto stim = constant_rate(10.0, -20.0, 30.0);
-    emu::I2cBus bus("i2c", h.diag);
-    Imu3000 g("gyro", h.diag, stim, quiet());
-    bus.add_target(&g);
-    Host host{bus, sc_time(2.5, SC_US), SC_ZERO_TIME};
+    emu::test::Imu3000Rig rig(constant_rate(10.0, -20.0, 30.0));
+    auto& h = rig.h;
+    auto& g = rig.gyro;
+    Host host{rig.bus, sc_time(2.5, SC_US), SC_ZERO_TIME};
     h.run([&] {
-        host.write(0x68, DLPF_FS, {0x03});
-        host.write(0x68, SMPLRT_DIV, {9});
-        host.write(0x68, FIFO_EN, {0xF1});  // TEMP + GYRO + FOOTER: 10 bytes a sample
-        host.write(0x68, USER_CTRL, {UC_FIFO_EN | UC_FIFO_RST});
+        start_fifo_100hz(host, 0xF1);  // TEMP + GYRO + FOOTER: 10 bytes a sample
         const sc_time t0 = h.now();
         h.wait_until(t0 + sc_time(25, SC_MS));  // 2 samples
         REQUIRE(g.fifo_count(h.now()) == 20);

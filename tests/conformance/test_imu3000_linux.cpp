@@ -11,45 +11,27 @@
 #include <vector>
 
 #include "imu3000_i2c_shim.hpp"
-#include "models/chips/imu3000.hpp"
-#include "support/mcu_harness.hpp"
+#include "support/imu3000_rig.hpp"
 
 using namespace sc_core;
-using emu::chips::Imu3000;
 using emu::conformance::I2cShim;
+using emu::test::constant_rate;
+using emu::test::Imu3000Rig;
+using emu::test::require_no_findings;
 namespace r = emu::chips::imu3000_reg;
 
 namespace {
 
-// mpu3050-core.c register and bit names (values only; RM-IMU-3000A-00 section 2 map).
-constexpr std::uint8_t BANK_SEL = 0x37, MEM_START_ADDR = 0x38, MEM_R_W = 0x39;
+// mpu3050-core.c register and bit names (values only; RM-IMU-3000A-00 section 2 map). The memory
+// port registers BANK_SEL, MEM_START_ADDR and MEM_R_W are the model's (r::), same names and values.
 constexpr std::uint8_t MEM_PRFTCH = 0x20, MEM_USER_BANK = 0x10, MEM_OTP_BANK_0 = 4;
 constexpr std::uint8_t PWR_RESET = 0x80, PWR_SLEEP = 0x40, CLKSEL_MASK = 0x07, PLL_Z = 0x03;
 constexpr std::uint8_t USR_FIFO_EN = 0x40, USR_FIFO_RST = 0x02;
 constexpr std::uint8_t FIFO_TEMP = 0x80, FIFO_GX = 0x40, FIFO_GY = 0x20, FIFO_GZ = 0x10, FIFO_FOOTER = 0x01;
 constexpr std::uint8_t INT_RAW_RDY_EN = 0x01, INT_LATCH_EN = 0x20;
 
-emu::ImuStimulus constant(double x, double y, double z, double temp_c = 25.0) {
-    emu::ImuStimulus s;
-    s.angular_rate_dps = [=](double) { return Eigen::Vector3d(x, y, z); };
-    s.temperature_c = [=](double) { return temp_c; };
-    return s;
-}
-
-Imu3000::Config quiet() {
-    Imu3000::Config c;
-    c.noise_density_dps_rthz = 0.0;
-    return c;
-}
-
 std::int16_t be16(const std::vector<std::uint8_t>& b, std::size_t i) {
     return static_cast<std::int16_t>((b[i] << 8) | b[i + 1]);
-}
-
-void require_no_findings(const emu::Diagnostics& d) {
-    for (const auto& f : d.findings())
-        FAIL_CHECK("unexpected finding " << f.source << "/" << f.code << ": " << f.message);
-    CHECK(d.findings().empty());
 }
 
 // mpu3050_power_up(): regulators on, msleep(200), clear SLEEP, usleep 10-20 ms.
@@ -61,9 +43,9 @@ void power_up(I2cShim& i2c) {
 
 // mpu3050_read_mem(): BANK_SEL, MEM_START_ADDR, then regmap_bulk_read() at MEM_R_W.
 std::vector<std::uint8_t> read_mem(I2cShim& i2c, std::uint8_t bank, std::uint8_t addr, int len) {
-    i2c.reg_write(BANK_SEL, bank);
-    i2c.reg_write(MEM_START_ADDR, addr);
-    return i2c.bulk_read(MEM_R_W, len);
+    i2c.reg_write(r::BANK_SEL, bank);
+    i2c.reg_write(r::MEM_START_ADDR, addr);
+    return i2c.bulk_read(r::MEM_R_W, len);
 }
 
 // mpu3050_hw_init(): H_RESET, PLL on gyro Z, INT_CFG = 0, the 8 OTP bytes of bank 0.
@@ -81,13 +63,11 @@ std::vector<std::uint8_t> hw_init(I2cShim& i2c) {
 // 2: BANK_SEL 0x37, MEM_START_ADDR 0x38, MEM_R_W 0x39; MEM_R_W is a data port that does not
 // advance the register pointer, as FIFO_R, PS 10.14).
 TEST_CASE("conformance: imu3000 linux mpu3050 probe and hw_init (WHO_AM_I, PRODUCT_ID, OTP via MEM_R_W)") {
-    emu::test::McuHarness h;
-    emu::I2cBus bus("i2c", h.diag);
-    auto stim = constant(0, 0, 0);
-    Imu3000 gyro("gyro", h.diag, stim, quiet());
-    bus.add_target(&gyro);
+    Imu3000Rig rig(constant_rate(0, 0, 0));
+    auto& h = rig.h;
+    auto& gyro = rig.gyro;
     h.run([&] {
-        I2cShim i2c(bus, 0x68);
+        I2cShim i2c(rig.bus, 0x68);
         power_up(i2c);
         const std::uint8_t id = i2c.reg_read(r::WHO_AM_I);
         CHECK((id & 0x7E) == 0x68);
@@ -105,7 +85,7 @@ TEST_CASE("conformance: imu3000 linux mpu3050 probe and hw_init (WHO_AM_I, PRODU
         // (the burst at MEM_R_W did not walk into FIFO_COUNTH/L and FIFO_R).
         CHECK(gyro.peek(r::PWR_MGM, h.now()) == PLL_Z);
         CHECK(gyro.peek(r::INT_CFG, h.now()) == 0);
-        CHECK(gyro.peek(BANK_SEL, h.now()) == (MEM_PRFTCH | MEM_USER_BANK | MEM_OTP_BANK_0));
+        CHECK(gyro.peek(r::BANK_SEL, h.now()) == (MEM_PRFTCH | MEM_USER_BANK | MEM_OTP_BANK_0));
         CHECK(gyro.fifo_count(h.now()) == 0);
         // Timing: 2 update_bits (read 2 msgs + write) + 3 writes + one 8-byte read, at 400 kHz.
         // read: S ad reg Sr ad data.. P = (1 + 1 + 1) * 9 + n * 9 + 1 bits; write: 3 * 9 + 1.
@@ -121,13 +101,11 @@ TEST_CASE("conformance: imu3000 linux mpu3050 probe and hw_init (WHO_AM_I, PRODU
 // The probe's defaults: FS 2000 dps (16.4 LSB per deg/s), DLPF 188 Hz, divisor 99 -> 10 Hz;
 // read_raw runs at 8 kHz (mpu3050_set_8khz_samplerate).
 TEST_CASE("conformance: imu3000 linux mpu3050 start_sampling and read_raw (offsets, DLPF_FS_SYNC, SMPLRT_DIV)") {
-    emu::test::McuHarness h;
-    emu::I2cBus bus("i2c", h.diag);
-    auto stim = constant(30.0, -12.5, 100.0, 35.0);
-    Imu3000 gyro("gyro", h.diag, stim, quiet());
-    bus.add_target(&gyro);
+    Imu3000Rig rig(constant_rate(30.0, -12.5, 100.0, 35.0));
+    auto& h = rig.h;
+    auto& gyro = rig.gyro;
     h.run([&] {
-        I2cShim i2c(bus, 0x68);
+        I2cShim i2c(rig.bus, 0x68);
         power_up(i2c);
         (void)i2c.reg_read(r::WHO_AM_I);
         (void)i2c.reg_read(r::PRODUCT_ID);
@@ -176,13 +154,11 @@ TEST_CASE("conformance: imu3000 linux mpu3050 start_sampling and read_raw (offse
 // (start_sampling's own H_RESET would clear FIFO_EN again; the driver then falls back to the
 // data registers). 100 Hz: DLPF 188 Hz, divisor 9.
 TEST_CASE("conformance: imu3000 linux mpu3050 FIFO drain with the footer rule at 100 Hz") {
-    emu::test::McuHarness h;
-    emu::I2cBus bus("i2c", h.diag);
-    auto stim = constant(30.0, -12.5, 100.0, 30.0);
-    Imu3000 gyro("gyro", h.diag, stim, quiet());
-    bus.add_target(&gyro);
+    Imu3000Rig rig(constant_rate(30.0, -12.5, 100.0, 30.0));
+    auto& h = rig.h;
+    auto& gyro = rig.gyro;
     h.run([&] {
-        I2cShim i2c(bus, 0x68);
+        I2cShim i2c(rig.bus, 0x68);
         power_up(i2c);
         (void)hw_init(i2c);
         i2c.reg_write(r::DLPF_FS, (3 << 3) | 1);

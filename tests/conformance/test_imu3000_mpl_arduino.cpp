@@ -14,56 +14,40 @@
 #include <vector>
 
 #include "imu3000_i2c_shim.hpp"
-#include "models/chips/imu3000.hpp"
-#include "support/mcu_harness.hpp"
+#include "support/imu3000_rig.hpp"
 
 using namespace sc_core;
 using emu::chips::Imu3000;
 using emu::conformance::I2cMsg;
 using emu::conformance::I2cShim;
+using emu::test::constant_rate;
+using emu::test::Imu3000Rig;
+using emu::test::require_no_findings;
+using emu::test::quiet;
 namespace r = emu::chips::imu3000_reg;
 
 namespace {
 
-constexpr std::uint8_t BANK_SEL = 0x37, MEM_START_ADDR = 0x38, MEM_R_W = 0x39;
+// mlsl.c / mpu.h names (values only); BANK_SEL, MEM_START_ADDR, MEM_R_W are the model's (r::).
 constexpr std::uint8_t BIT_PRFTCH_EN = 0x20, BIT_CFG_USER_BANK = 0x10, MPU_MEM_OTP_BANK_0 = 4;
 constexpr int MPU_MEM_BANK_SIZE = 256;
-
-emu::ImuStimulus constant(double x, double y, double z) {
-    emu::ImuStimulus s;
-    s.angular_rate_dps = [=](double) { return Eigen::Vector3d(x, y, z); };
-    s.temperature_c = [=](double) { return 25.0; };
-    return s;
-}
-
-Imu3000::Config quiet() {
-    Imu3000::Config c;
-    c.noise_density_dps_rthz = 0.0;
-    return c;
-}
-
-void require_no_findings(const emu::Diagnostics& d) {
-    for (const auto& f : d.findings())
-        FAIL_CHECK("unexpected finding " << f.source << "/" << f.code << ": " << f.message);
-    CHECK(d.findings().empty());
-}
 
 // mpu_memory_write(): one i2c_transfer of three write messages joined by repeated STARTs:
 // [BANK_SEL, addr >> 8], [MEM_START_ADDR, addr & 0xFF], [MEM_R_W, data...].
 bool mpl_mem_write(I2cShim& i2c, std::uint16_t mem_addr, const std::vector<std::uint8_t>& data) {
-    std::vector<std::uint8_t> w{MEM_R_W};
+    std::vector<std::uint8_t> w{r::MEM_R_W};
     w.insert(w.end(), data.begin(), data.end());
-    std::vector<I2cMsg> m{I2cMsg::w({BANK_SEL, static_cast<std::uint8_t>(mem_addr >> 8)}),
-                          I2cMsg::w({MEM_START_ADDR, static_cast<std::uint8_t>(mem_addr & 0xFF)}),
+    std::vector<I2cMsg> m{I2cMsg::w({r::BANK_SEL, static_cast<std::uint8_t>(mem_addr >> 8)}),
+                          I2cMsg::w({r::MEM_START_ADDR, static_cast<std::uint8_t>(mem_addr & 0xFF)}),
                           I2cMsg::w(w)};
     return i2c.transfer(m) == 3;
 }
 
 // mpu_memory_read(): four messages: bank, start address, [MEM_R_W], then a read of len bytes.
 std::vector<std::uint8_t> mpl_mem_read(I2cShim& i2c, std::uint16_t mem_addr, int len) {
-    std::vector<I2cMsg> m{I2cMsg::w({BANK_SEL, static_cast<std::uint8_t>(mem_addr >> 8)}),
-                          I2cMsg::w({MEM_START_ADDR, static_cast<std::uint8_t>(mem_addr & 0xFF)}),
-                          I2cMsg::w({MEM_R_W}), I2cMsg::r(len)};
+    std::vector<I2cMsg> m{I2cMsg::w({r::BANK_SEL, static_cast<std::uint8_t>(mem_addr >> 8)}),
+                          I2cMsg::w({r::MEM_START_ADDR, static_cast<std::uint8_t>(mem_addr & 0xFF)}),
+                          I2cMsg::w({r::MEM_R_W}), I2cMsg::r(len)};
     i2c.transfer(m);
     return m[3].data;
 }
@@ -97,13 +81,11 @@ std::vector<std::uint8_t> serial_read_mem(I2cShim& i2c, std::uint16_t mem_addr, 
 // (PRFTCH b5, CFG_USER_BANK b4, bank b3:0), MEM_START_ADDR 0x38, MEM_R_W 0x39. The DMP itself
 // (DMP_CFG1/2, USER_CTRL.DMP_EN) is not modelled, so the replay stops before starting it.
 TEST_CASE("conformance: imu3000 MPL DMP memory load, verify and silicon revision read") {
-    emu::test::McuHarness h;
-    emu::I2cBus bus("i2c", h.diag);
-    auto stim = constant(0, 0, 0);
-    Imu3000 gyro("gyro", h.diag, stim, quiet());
-    bus.add_target(&gyro);
+    Imu3000Rig rig(constant_rate(0, 0, 0));
+    auto& h = rig.h;
+    auto& gyro = rig.gyro;
     h.run([&] {
-        I2cShim i2c(bus, 0x68, 200e3);  // MPU_I2C_RATE 200 kHz in that mlsl.c
+        I2cShim i2c(rig.bus, 0x68, 200e3);  // MPU_I2C_RATE 200 kHz in that mlsl.c
         // A 1000-byte image across RAM banks 0..3 (bytes vary so that a shift is seen).
         std::vector<std::uint8_t> image(1000);
         for (std::size_t i = 0; i < image.size(); ++i) image[i] = static_cast<std::uint8_t>((i * 37 + 11) & 0xFF);
@@ -137,8 +119,8 @@ TEST_CASE("conformance: imu3000 MPL DMP memory load, verify and silicon revision
         const auto idx = serial_read_mem(i2c, otp6, 1);
         REQUIRE(idx.size() == 1);
         CHECK((idx[0] >> 2) == 26);  // prodRevsMap[26]: MPU_SILICON_REV_B6, trim 131
-        i2c.reg_write(BANK_SEL, 0);
-        CHECK(gyro.peek(BANK_SEL, h.now()) == 0);
+        i2c.reg_write(r::BANK_SEL, 0);
+        CHECK(gyro.peek(r::BANK_SEL, h.now()) == 0);
         require_no_findings(h.diag);
     });
 }
@@ -149,15 +131,12 @@ TEST_CASE("conformance: imu3000 MPL DMP memory load, verify and silicon revision
 // one offset LSB being 2000 / 65536 deg/s = 1 / 32.768 deg/s whatever FS_SEL (RM section 3.2
 // registers 12 to 17; imu3000-facts.md item 10). The MPL runs the gyro at 2000 deg/s.
 TEST_CASE("conformance: imu3000 MPL inv_set_offset removes the bias at FS 2000 and FS 250") {
-    emu::test::McuHarness h;
-    emu::I2cBus bus("i2c", h.diag);
-    auto stim = constant(0, 0, 0);
     Imu3000::Config c = quiet();
     c.bias_dps = Eigen::Vector3d(1.5, -0.75, 3.0);
-    Imu3000 gyro("gyro", h.diag, stim, c);
-    bus.add_target(&gyro);
+    Imu3000Rig rig(constant_rate(0, 0, 0), c);
+    auto& h = rig.h;
     h.run([&] {
-        I2cShim i2c(bus, 0x68, 200e3);
+        I2cShim i2c(rig.bus, 0x68, 200e3);
         const long sf = 2000L * 131 / 131;
         std::vector<std::uint8_t> regs;
         for (int a = 0; a < 3; ++a) {
@@ -188,15 +167,13 @@ TEST_CASE("conformance: imu3000 MPL inv_set_offset removes the bias at FS 2000 a
 // Wire: every register read is pointer write + STOP, then START + read (endTransmission()
 // sends STOP): the IMU-3000 keeps its register pointer across the STOP.
 TEST_CASE("conformance: imu3000 Arduino MPU3050lib begin and the Calibrate example's user offsets") {
-    emu::test::McuHarness h;
-    emu::I2cBus bus("i2c", h.diag);
-    auto stim = constant(0, 0, 0);
     Imu3000::Config c = quiet();
     c.bias_dps = Eigen::Vector3d(196.0 / 131.0, -60.0 / 131.0, 1000.0 / 131.0);
-    Imu3000 gyro("gyro", h.diag, stim, c);
-    bus.add_target(&gyro);
+    Imu3000Rig rig(constant_rate(0, 0, 0), c);
+    auto& h = rig.h;
+    auto& gyro = rig.gyro;
     h.run([&] {
-        I2cShim i2c(bus, 0x68, 100e3);  // Wire's default clock
+        I2cShim i2c(rig.bus, 0x68, 100e3);  // Wire's default clock
         const auto id = i2c.wire_read(r::WHO_AM_I, 1);
         REQUIRE(id.size() == 1);
         CHECK((id[0] & 0x7E) == 0x68);

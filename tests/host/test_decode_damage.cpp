@@ -7,14 +7,13 @@
 #include <random>
 
 #include "test_decode_builder.hpp"
+#include "test_decode_ticks.hpp"
 #include "tools/host/log_decode.hpp"
 
 using namespace emu::host;
 using namespace test_decode;
 
 namespace {
-
-using Ticks = std::vector<std::uint32_t>;
 
 // The base log: ticks 0..7, 9 gyro samples each (60 bytes per tick), 11 accelerometer samples
 // each (72 bytes per tick).
@@ -23,37 +22,12 @@ const std::vector<Tick> kA = make_ticks(false, 0, 8, {11});
 const Bytes kGb = region_bytes(kG), kAb = region_bytes(kA);
 constexpr std::size_t kGt = 60, kAt = 72;  // bytes per tick
 
-Ticks numbers(const SensorLog& s) {
-    Ticks v;
-    for (const auto& t : s.ticks) v.push_back(t.tick);
-    return v;
-}
-
-Ticks range(std::uint32_t a, std::uint32_t b) {
-    Ticks v;
-    for (std::uint32_t k = a; k <= b; ++k) v.push_back(k);
-    return v;
-}
-
-Ticks without(const Ticks& all, const Ticks& drop) {
-    Ticks v;
-    for (auto k : all)
-        if (std::find(drop.begin(), drop.end(), k) == drop.end()) v.push_back(k);
-    return v;
-}
-
 // Every decoded tick holds exactly the samples it was built with.
 void check_intact(const SensorLog& s, const std::vector<Tick>& want) {
     for (const auto& t : s.ticks) {
         REQUIRE(t.tick < want.size());
         CHECK(t.samples == want[t.tick].samples);
     }
-}
-
-std::string all_damage(const DecodedLog& log) {
-    std::string s;
-    for (const auto& d : log.damaged) s += d.region + "@" + std::to_string(d.offset) + ": " + d.what + "\n";
-    return s;
 }
 
 }  // namespace

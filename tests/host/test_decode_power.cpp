@@ -9,39 +9,13 @@
 #include <fmt/format.h>
 
 #include "test_decode_builder.hpp"
+#include "test_decode_ticks.hpp"
 #include "tools/host/log_decode.hpp"
 
 using namespace emu::host;
 using namespace test_decode;
 
 namespace {
-
-using Ticks = std::vector<std::uint32_t>;
-
-Ticks numbers(const SensorLog& s) {
-    Ticks v;
-    for (const auto& t : s.ticks) v.push_back(t.tick);
-    return v;
-}
-
-Ticks range(std::uint32_t a, std::uint32_t b) {
-    Ticks v;
-    for (std::uint32_t k = a; k <= b; ++k) v.push_back(k);
-    return v;
-}
-
-Ticks without(Ticks all, const Ticks& drop) {
-    Ticks v;
-    for (auto k : all)
-        if (std::find(drop.begin(), drop.end(), k) == drop.end()) v.push_back(k);
-    return v;
-}
-
-std::string all_damage(const DecodedLog& log) {
-    std::string s;
-    for (const auto& d : log.damaged) s += d.region + "@" + std::to_string(d.offset) + ": " + d.what + "\n";
-    return s;
-}
 
 // Every decoded tick of `want`'s numbers holds exactly the samples it was built with (the
 // tests check separately which numbers are decoded).

@@ -26,18 +26,6 @@ void check_same_ticks(const SensorLog& got, const std::vector<Tick>& want) {
     }
 }
 
-Bytes hex(const char* s) {
-    Bytes b;
-    for (const char* p = s; *p;) {
-        while (*p == ' ') ++p;
-        if (!*p) break;
-        const char h[3] = {p[0], p[1], 0};
-        b.push_back(static_cast<std::uint8_t>(std::strtoul(h, nullptr, 16)));
-        p += 2;
-    }
-    return b;
-}
-
 }  // namespace
 
 TEST_CASE("decode: CRC-16/CCITT-FALSE check value") {

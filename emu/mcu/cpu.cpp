@@ -406,8 +406,7 @@ std::uint16_t Cpu::api_read(std::uint16_t address, const void* site) {
         // horizon) will change the status bits: the poll is waiting for it, not stuck, and the
         // run merely ends first (a 1500 s run ended 3 us into an SPI1STAT.SPIRBF wait and
         // reported a hang). Such a poll fast-forwards to the end like any other.
-        const bool word_in_flight = next_peripheral_step() != never_;
-        if (now_ + to_next >= ctx_.horizon && !word_in_flight) {
+        if (now_ + to_next >= ctx_.horizon && next_peripheral_step() == never_) {
             ctx_.diag.error(t, SfrFile::name_of(address), "poll-forever",
                             fmt::format("firmware polls {} (reads 0x{:04X}) and nothing in the simulation "
                                         "changes it before the run ends: the CPU is stuck here. Check the "

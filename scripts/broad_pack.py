@@ -3,8 +3,9 @@
 
 From the dataset's own files (the BROAD repository's data_hdf5/, needs Debian's python3-h5py):
     scripts/broad_pack.py --from-hdf5 PATH/TO/broad/data_hdf5 --out data/broad
-From the CSVs of ../shared/data/broad (the same digits, already converted):
-    scripts/broad_pack.py --from-csv ../shared/data/broad --out data/broad
+From a folder of the trials as CSV (e.g. made by --unpack, or converted by another tool with the
+same columns and decimals):
+    scripts/broad_pack.py --from-csv PATH/TO/csv --out data/broad
 Back to the CSV, e.g. for another tool:
     scripts/broad_pack.py --unpack data/broad/10_undisturbed_slow_translation_A.cols.gz > trial10.csv
 

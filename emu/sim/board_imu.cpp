@@ -99,8 +99,8 @@ public:
         // The logger's layout read back from the image, within the regions the firmware
         // declares (firmware_regions: its own bounds, else docs/formats.md's defaults).
         const FirmwareRegions fr = firmware_regions(mcu_.cpu.firmware());
-        const RegionLayout g = read_region(b.flash.image(), fr.gyro.start, fr.gyro.limit);
-        const RegionLayout a = read_region(b.flash.image(), fr.accel.start, fr.accel.limit);
+        const FlashLayout layout = read_layout(b.flash.image(), fr);
+        const RegionLayout &g = layout.gyro, &a = layout.accel;
         auto region = [](const RegionLayout& r, const RegionBounds& rb) {
             const double size = rb.limit > rb.start ? static_cast<double>(rb.limit - rb.start) : 0.0;
             return nlohmann::ordered_json{{"start", r.start}, {"end", r.end}, {"limit", rb.limit},

@@ -1,5 +1,5 @@
 // Reads the logger's flash layout (docs/formats.md) back from an image, independently of the
-// firmware, for summary.json: where each region ends, how many sample records it holds, the
+// firmware (with the PC side's decoder), for summary.json: where each region ends, how many sample records it holds, the
 // samples per tick, and records that straddle a 256-byte page (the layout check).
 #pragma once
 
@@ -22,7 +22,7 @@ struct RegionLayout {
     std::uint64_t overflow_ticks = 0;    // tick records whose "samples lost" flag is set (FIFO overflow)
     std::uint64_t gap_records = 0;       // gap records (docs/formats.md): time not recorded
     std::uint64_t straddling = 0;        // records (tick or sample) crossing a 256-byte page
-    bool damaged = false;                // a tick position held neither a valid tick record nor 0xFF
+    bool damaged = false;                // the decoder reported damage in this region
 };
 
 // A region's bounds [start, limit).
@@ -42,7 +42,11 @@ FirmwareRegions firmware_regions(const mcu::FirmwareModule& fw);
 // Bytes the two regions share (0 for a sound layout): the layout check `flash_region_overlap`.
 std::uint64_t overlap_bytes(const FirmwareRegions& r);
 
-// Walks a region from `start` to `limit` (exclusive) as the format says.
-RegionLayout read_region(const std::vector<std::uint8_t>& image, std::uint32_t start, std::uint32_t limit);
+// Both regions read back within the firmware's bounds, by the PC side's decoder (one reader of
+// the format: its resync past damage and gap records are the decoder's, docs/decode.md).
+struct FlashLayout {
+    RegionLayout gyro, accel;
+};
+FlashLayout read_layout(const std::vector<std::uint8_t>& image, const FirmwareRegions& regions);
 
 }  // namespace emu::sim

@@ -920,7 +920,7 @@ LogFormat detect_format(const std::vector<std::uint8_t>& b) {
                                   b.size(), printable_start(b)));
 }
 
-DecodedLog decode_flash(const std::vector<std::uint8_t>& image) {
+DecodedLog decode_flash(const std::vector<std::uint8_t>& image, const FlashRegions& regions) {
     DecodedLog log;
     log.format = LogFormat::flash;
     if (image.size() != kFlashSize)
@@ -943,8 +943,8 @@ DecodedLog decode_flash(const std::vector<std::uint8_t>& image) {
         RegionParser rp(image.data() + start, n, c, s, log.damaged);
         return rp.run();
     };
-    const auto gd = region(log.gyro, kGyroStart, kGyroEnd, "gyro", false);
-    const auto ad = region(log.accel, kAccelStart, kAccelEnd, "accel", true);
+    const auto gd = region(log.gyro, regions.gyro_start, regions.gyro_end, "gyro", false);
+    const auto ad = region(log.accel, regions.accel_start, regions.accel_end, "accel", true);
     finish(log, gd, ad);
     return log;
 }

@@ -144,9 +144,16 @@ struct UartOptions {
     std::size_t index = 0;
 };
 
+// Where the two regions lie, [start, end) (docs/formats.md's defaults; a logger built with
+// other LOGGER_*_START/END options declares its own, emu/sim/flash_layout.hpp).
+struct FlashRegions {
+    std::uint32_t gyro_start = kGyroStart, gyro_end = kGyroEnd;
+    std::uint32_t accel_start = kAccelStart, accel_end = kAccelEnd;
+};
+
 // The 8 MiB SST25VF064C image. A shorter image decodes as far as it goes (reported as
 // damage). Never throws on damaged content.
-DecodedLog decode_flash(const std::vector<std::uint8_t>& image);
+DecodedLog decode_flash(const std::vector<std::uint8_t>& image, const FlashRegions& regions = {});
 
 // Every byte a PC received: any text before and after ("logger\r\n", "OK r\r\n",
 // "FULL\r\n"), then "LOG1" 'G' len data crc "ACCEL\n" 'A' len data crc "END\r\n". Lengths and

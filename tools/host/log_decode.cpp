@@ -33,14 +33,16 @@ bool DecodedLog::clean() const {
            accel.lost_ticks.empty() && (crc == CrcState::ok || crc == CrcState::none);
 }
 
-double DecodedLog::tick_time_s(std::uint32_t tick, double period_s) const {
-    double t = host::tick_time_s(tick, period_s);
+double tick_time_s(std::uint32_t tick, const std::vector<GapData>& gaps, double period_s) {
+    double t = tick_time_s(tick, period_s);
     for (const auto& g : gaps) {
         if (g.before_tick > tick) break;
         t += g.length_s();
     }
     return t;
 }
+
+double DecodedLog::tick_time_s(std::uint32_t tick, double period_s) const { return host::tick_time_s(tick, gaps, period_s); }
 
 const char* crc_state_name(CrcState c) {
     switch (c) {

@@ -70,6 +70,9 @@ struct GapData {
     std::uint64_t offset = 0;  // of the gap record in the input file
     double length_s() const { return length_counts ? *length_counts / kTimer1Hz : 0.0; }
 };
+// The ISR time of tick k: (k + 1) · period plus the known gaps at or before k (`gaps` in tick
+// order; an unknown gap counts as zero). DecodedLog::tick_time_s and the time bases use it.
+double tick_time_s(std::uint32_t tick, const std::vector<GapData>& gaps, double period_s = kTickPeriod_s);
 
 // Something wrong in the input, where it is (byte offset in the input file) and what.
 struct Damage {

@@ -45,12 +45,7 @@ SensorTimeline estimate_timeline(const SensorLog& log, SensorKind kind, const Se
                                  const std::vector<GapData>& gaps) {
     SensorTimeline tl;
     const auto segs = tick_segments(log, gaps);
-    const auto tick_t = [&](std::uint32_t k) {
-        double t = tick_time_s(k, T);
-        for (const auto& g : gaps)
-            if (g.before_tick <= k) t += g.length_s();
-        return t;
-    };
+    const auto tick_t = [&](std::uint32_t k) { return tick_time_s(k, gaps, T); };
 
     // Pooled least squares of cumulative count N against tick time, one intercept per segment.
     double sxy = 0, sxx = 0;

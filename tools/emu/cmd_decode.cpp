@@ -12,6 +12,7 @@
 #include "host_commands.hpp"
 #include "tools/host/calibration.hpp"
 #include "tools/host/imu_series.hpp"
+#include "tools/host/json_number.hpp"
 #include "tools/host/log_decode.hpp"
 #include "tools/host/align.hpp"
 #include "tools/host/timebase.hpp"
@@ -123,10 +124,9 @@ int run(const Options& o) {
         write_imu_csv(o.out, imu);
         if (!o.ticks.empty()) write_ticks_csv(o.ticks, log);
         report["timebase"] = timebase_name(tb);
-        // NaN (no sample: not measured) is not JSON: null.
-        const auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); };
-        report["accel"]["rate_hz"] = num(tr.accel_rate_hz);
-        report["gyro"]["rate_hz"] = num(tr.gyro_rate_hz);
+        // NaN (no sample: not measured) is written as null.
+        report["accel"]["rate_hz"] = number_or_null(tr.accel_rate_hz);
+        report["gyro"]["rate_hz"] = number_or_null(tr.gyro_rate_hz);
         if (tb == Timebase::resample) {
             report["accel"]["via_aux"] = tr.accel_aux;
             report["accel"]["segments"] = tr.accel_segments;

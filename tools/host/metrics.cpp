@@ -8,14 +8,13 @@
 #include <fmt/format.h>
 
 #include "tools/host/csv.hpp"
+#include "tools/host/json_number.hpp"
 #include "tools/host/quat.hpp"
 
 namespace emu::host {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-nlohmann::ordered_json num(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); }
 
 }  // namespace
 
@@ -128,18 +127,18 @@ OrientationScore score_orientation(const std::vector<OrientationSample>& est, co
 nlohmann::ordered_json score_json(const OrientationScore& s) {
     auto angle = [](const AngleStats& a) {
         nlohmann::ordered_json j;
-        j["corr"] = num(a.corr);
-        j["rel_rms_pct"] = num(a.rel_rms_pct);
-        j["rmse_deg"] = num(a.rmse_deg);
-        j["max_err_deg"] = num(a.max_err_deg);
+        j["corr"] = number_or_null(a.corr);
+        j["rel_rms_pct"] = number_or_null(a.rel_rms_pct);
+        j["rmse_deg"] = number_or_null(a.rmse_deg);
+        j["max_err_deg"] = number_or_null(a.max_err_deg);
         return j;
     };
     nlohmann::ordered_json j;
     j["samples"] = s.samples;
     j["orientation"]["roll"] = angle(s.roll);
     j["orientation"]["pitch"] = angle(s.pitch);
-    j["orientation"]["inclination_rmse_deg"] = num(s.inclination_rmse_deg);
-    j["orientation"]["inclination_max_deg"] = num(s.inclination_max_deg);
+    j["orientation"]["inclination_rmse_deg"] = number_or_null(s.inclination_rmse_deg);
+    j["orientation"]["inclination_max_deg"] = number_or_null(s.inclination_max_deg);
     return j;
 }
 

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "tools/host/align.hpp"
+#include "tools/host/json_number.hpp"
 #include "tools/host/calibration.hpp"
 #include "tools/host/log_decode.hpp"
 #include "tools/host/metrics.hpp"
@@ -19,9 +20,6 @@ namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
 namespace {
-
-// NaN is not JSON: null, as score_json does.
-Json number_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 DecodedLog decode_source(const std::string& dir, const std::string& source, std::string& used) {
     const fs::path uart = fs::path(dir) / "uart.bin", flash = fs::path(dir) / "flash.bin";

@@ -58,6 +58,8 @@ public:
 
     // Everything received, in order.
     const std::vector<Byte>& received() const { return received_; }
+    // When the last byte arrived, seconds; -1 before the first.
+    double last_received_s() const { return received_.empty() ? -1.0 : received_.back().t.to_seconds(); }
     std::vector<std::uint8_t> received_bytes() const;  // data only (low 8 bits)
     // Bytes whose stop bit read as space; a break counts here too (a PC UART flags both).
     std::uint64_t framing_errors() const { return framing_errors_; }

@@ -53,18 +53,14 @@ public:
         // so this must not walk the bytes: it did, and it was 94 % of full_flash's host time).
         const auto& rx = board_.pc->received();
         std::string tail;
-        double last_rx_s = last_t_request_s_;
-        if (!rx.empty() && rx.back().t.to_seconds() >= last_t_request_s_) last_rx_s = rx.back().t.to_seconds();
+        const double since_s = std::max(last_t_request_s_, board_.pc->last_received_s());
         for (auto it = rx.rbegin(); it != rx.rend() && tail.size() < 5 && it->t.to_seconds() >= last_t_request_s_; ++it)
             tail.insert(tail.begin(), static_cast<char>(it->data));
         if (tail == "END\r\n") return false;
-        return now.to_seconds() - last_rx_s < 2.0;
+        return now.to_seconds() - since_s < 2.0;
     }
     std::uint64_t uart_framing_errors() const override { return board_.pc->framing_errors(); }
-    double last_rx_s() const override {
-        const auto& rx = board_.pc->received();
-        return rx.empty() ? -1.0 : rx.back().t.to_seconds();
-    }
+    double last_rx_s() const override { return board_.pc->last_received_s(); }
 
     void summarize(nlohmann::ordered_json& s, const sc_core::sc_time& t) override {
         auto spi_violations = nlohmann::ordered_json::array();

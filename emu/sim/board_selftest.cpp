@@ -23,10 +23,7 @@ public:
     }
     std::vector<std::uint8_t> uart_received() const override { return board_.pc->received_bytes(); }
     std::uint64_t uart_framing_errors() const override { return board_.pc->framing_errors(); }
-    double last_rx_s() const override {
-        const auto& rx = board_.pc->received();
-        return rx.empty() ? -1.0 : rx.back().t.to_seconds();
-    }
+    double last_rx_s() const override { return board_.pc->last_received_s(); }
     void summarize(nlohmann::ordered_json& s, const sc_core::sc_time&) override {
         auto i2c_violations = nlohmann::ordered_json::array();
         for (const auto& v : board_.i2c.violations())

@@ -161,7 +161,8 @@ int run(const Options& o) {
         line("gyro", log.gyro, tr.gyro_rate_hz);
         if (log.format == LogFormat::uart) {
             const auto sec = [](const SensorLog& s) {
-                return !s.crc_ok ? "not received" : *s.crc_ok ? "ok" : "MISMATCH";
+                const CrcState c = section_crc(s);
+                return c == CrcState::mismatch ? "MISMATCH" : crc_state_name(c);
             };
             std::printf("  CRC            %s (gyro %s, accel %s)\n",
                         log.crc == CrcState::ok         ? "ok"

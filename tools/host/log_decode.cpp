@@ -54,6 +54,10 @@ const char* crc_state_name(CrcState c) {
     return "none";
 }
 
+CrcState section_crc(const SensorLog& s) {
+    return !s.crc_ok ? CrcState::not_received : *s.crc_ok ? CrcState::ok : CrcState::mismatch;
+}
+
 std::uint16_t crc16_ccitt_false(const std::uint8_t* d, std::size_t n) {
     std::uint16_t c = 0xFFFF;
     for (std::size_t i = 0; i < n; ++i) {
@@ -598,10 +602,7 @@ void finish(DecodedLog& log, const RegionParser::Result& gr, const RegionParser:
                 "its rate is not measured and its imu.csv columns are nan",
                 s == &log.accel ? "accel" : "gyro", s->ticks.size()));
     if (log.format == LogFormat::uart) {
-        const auto st = [](const SensorLog& s) {
-            return !s.crc_ok ? CrcState::not_received : *s.crc_ok ? CrcState::ok : CrcState::mismatch;
-        };
-        const CrcState g = st(log.gyro), a = st(log.accel);
+        const CrcState g = section_crc(log.gyro), a = section_crc(log.accel);
         log.crc = g == CrcState::mismatch || a == CrcState::mismatch ? CrcState::mismatch
                   : g == CrcState::ok && a == CrcState::ok           ? CrcState::ok
                                                                      : CrcState::not_received;
@@ -854,7 +855,7 @@ nlohmann::ordered_json decode_report(const DecodedLog& log) {
         o["bytes"] = s.bytes;
         if (log.format == LogFormat::uart) {
             if (s.declared_len) o["declared_bytes"] = *s.declared_len;
-            o["crc"] = !s.crc_ok ? "not received" : *s.crc_ok ? "ok" : "mismatch";
+            o["crc"] = crc_state_name(section_crc(s));
             o["crc_ok"] = s.crc_ok ? nlohmann::ordered_json(*s.crc_ok) : nlohmann::ordered_json(nullptr);
         }
         return o;

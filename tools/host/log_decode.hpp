@@ -109,6 +109,8 @@ struct TransferInfo {
 //   (or both) never arrived (a cut capture, ABORT, a missing section); none: a flash image.
 enum class CrcState { ok, mismatch, not_received, none };
 const char* crc_state_name(CrcState c);  // "ok", "mismatch", "not received", "none"
+// A UART section's CRC: ok, mismatch, or not received (SensorLog::crc_ok empty).
+CrcState section_crc(const SensorLog& s);
 
 // One run of ticks whose times are known relative to each other: the log is split at every
 // gap of unknown length (a restart). Times in a segment after an unknown gap are placed as if

@@ -30,7 +30,7 @@ constexpr const char* kHelp =
     "  emu score o.csv out/walk/truth.csv                  then compare with the truth\n";
 
 struct Options {
-    std::string imu, out, filter = "gekf", mount = "0,0,0";
+    std::string imu, out, filter = host::kDefaultFilter, mount = "0,0,0";
     std::vector<std::string> params;
     double rate_hz = 0;
     bool list = false, timing = false;

@@ -152,8 +152,8 @@ HostCommand add_results_command(CLI::App& app) {
                 run_scenario(exe, scen / (std::string(s) + ".yaml"), work / s);
 
             // 1. Calibration from the uncalibrated decode of the two calibration runs.
-            pipeline(work / "calib_accel_six", "gekf", "", host::Timebase::resample);
-            pipeline(work / "calib_gyro", "gekf", "", host::Timebase::resample);
+            pipeline(work / "calib_accel_six", host::kDefaultFilter, "", host::Timebase::resample);
+            pipeline(work / "calib_gyro", host::kDefaultFilter, "", host::Timebase::resample);
             const auto acc = host::calibrate_accel(host::read_imu_csv((work / "calib_accel_six" / "imu.csv").string()));
             host::GyroCalOptions go;
             go.known_amplitude_deg = 45.0;  // calib_gyro.yaml's rotations

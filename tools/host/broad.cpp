@@ -92,6 +92,9 @@ ImuSeries device_like(const ImuSeries& imu, double rate_hz) {
         for (int i = 0; i < 3; ++i) {
             x.accel_g(i) = quantise(acc(i), units::kAccelCountsPerG, 2.0);
             x.gyro_dps(i) = quantise(gyr(i), units::kGyroLsbPerDps, 250.0);
+            // The device's reading at full scale says only "at least this much" (ImuSample).
+            if (std::abs(acc(i)) >= 2.0) x.accel_clipped |= static_cast<std::uint8_t>(1u << i);
+            if (std::abs(gyr(i)) >= 250.0) x.gyro_clipped |= static_cast<std::uint8_t>(1u << i);
         }
         out.samples.push_back(x);
     }

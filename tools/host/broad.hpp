@@ -54,6 +54,7 @@ Eigen::Quaterniond q_nb_from_sensor_enu(const Eigen::Quaterniond& q_enu_s, const
 // As the emulated device would record it: resampled to rate_hz by linear interpolation at
 // t0 + k/rate_hz, clipped to ±2 g and ±250 deg/s, and quantised to 1/4096 g (MMA8451Q ±2 g,
 // 14 bit, 4096 counts/g, datasheet table 2) and 1/131 deg/s (IMU-3000 ±250 °/s, 131 LSB/(°/s)).
+// A sample whose interpolated value reached full scale has its clipped bit set (ImuSample).
 ImuSeries device_like(const ImuSeries& imu, double rate_hz = 100.0);
 
 struct BroadResult {

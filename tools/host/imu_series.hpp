@@ -7,6 +7,7 @@
 // and truth.csv / truth_accel.csv-style files with these columns read as well.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,12 @@ struct ImuSample {
     double t_s = 0;
     Eigen::Vector3d accel_g = Eigen::Vector3d::Zero();   // specific force, g, sensor axes
     Eigen::Vector3d gyro_dps = Eigen::Vector3d::Zero();  // angular rate, deg/s, sensor axes
+    // Bit i set: sensor axis i (0 x, 1 y, 2 z) read its full scale in this sample (or in a raw
+    // sample it was interpolated from), so the value is a lower bound on the magnitude, not the
+    // value. Set by the decoder from the raw counts, by device_like() where it clips, and by
+    // `emu fuse --accel-range-g/--gyro-range-dps`; imu.csv columns accel_clipped, gyro_clipped.
+    std::uint8_t accel_clipped = 0;
+    std::uint8_t gyro_clipped = 0;
 };
 
 struct ImuSeries {

@@ -21,7 +21,7 @@ struct PipelineOptions {
     std::string source = "auto";        // auto | uart | flash
     Timebase timebase = Timebase::resample;
     std::string calibration_path;       // "" = none (cal.json of `emu calibrate`)
-    std::string filter = "gekf";        // `emu fuse --list`
+    std::string filter = kDefaultFilter; // `emu fuse --list`
     FilterParams params;
     Mount mount;                        // the scenario's mount
     bool motion = true;                 // motion.csv and its score

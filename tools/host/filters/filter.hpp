@@ -6,6 +6,7 @@
 // NED, docs/conventions.md); gravity is along +z_N.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <map>
@@ -29,6 +30,18 @@ public:
     virtual void start(const Eigen::Vector3d& accel_b_g, const Eigen::Vector3d& gyro_b_rps) = 0;
     // Each later sample, dt_s after the previous one.
     virtual void step(const Eigen::Vector3d& accel_b_g, const Eigen::Vector3d& gyro_b_rps, double dt_s) = 0;
+    // Called once before start(): the body-frame direction of each sensor axis (column i =
+    // sensor axis i in B), so that a filter can tell which body direction a clipped sensor axis
+    // is. Filters that ignore clipping ignore it.
+    virtual void set_sensor_axes(const Eigen::Matrix3d& body_from_sensor) { (void)body_from_sensor; }
+    // A later sample with its clipping flags (ImuSample::accel_clipped/gyro_clipped: bit i =
+    // sensor axis i at full scale). Filters that do not use them take it as step().
+    virtual void step_flagged(const Eigen::Vector3d& accel_b_g, const Eigen::Vector3d& gyro_b_rps, double dt_s,
+                              std::uint8_t accel_clipped, std::uint8_t gyro_clipped) {
+        (void)accel_clipped;
+        (void)gyro_clipped;
+        step(accel_b_g, gyro_b_rps, dt_s);
+    }
     virtual Eigen::Quaterniond q_nb() const = 0;
     // Trace of the error covariance, NaN for filters without one.
     virtual double p_trace() const { return std::numeric_limits<double>::quiet_NaN(); }
@@ -62,6 +75,10 @@ struct FilterInfo {
     bool has_p_trace = false;
     std::function<std::unique_ptr<Filter>(const ParamValues&)> make;
 };
+
+// The filter `emu fuse`, `emu run` (the scenario's analysis.filter) and `emu results` use when
+// none is named: one place, so that changing the default changes it everywhere.
+inline constexpr const char* kDefaultFilter = "gekf";
 
 // All filters, in the order `emu fuse --list` prints them.
 const std::vector<FilterInfo>& filter_registry();

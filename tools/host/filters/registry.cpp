@@ -70,6 +70,7 @@ std::vector<OrientationSample> fuse(const ImuSeries& series, const std::string& 
         throw std::invalid_argument(fmt::format("fuse: rate {} Hz; expected > 0 (or 0: use t_s)", rate_hz));
     const Eigen::Matrix3d b_from_s = mount.body_from_sensor();
     std::unique_ptr<Filter> f = info.make(pv);
+    f->set_sensor_axes(b_from_s);
     // Every filter starts from the accelerometer's tilt, so it starts at the first sample that
     // can be gravity (0.5 g < |f| < 1.5 g): with the aux jumper the first accelerometer record
     // is all zeros (docs/formats.md: the aux data lag one sample), and a start from it takes
@@ -93,7 +94,8 @@ std::vector<OrientationSample> fuse(const ImuSeries& series, const std::string& 
         if (k == 0)
             f->start(accel_b(samples[k0]), gyro_b(samples[k0]));
         else if (k > k0)  // samples before the start sample hold the start attitude
-            f->step(accel_b(s), gyro_b(s), rate_hz > 0 ? 1.0 / rate_hz : s.t_s - samples[k - 1].t_s);
+            f->step_flagged(accel_b(s), gyro_b(s), rate_hz > 0 ? 1.0 / rate_hz : s.t_s - samples[k - 1].t_s,
+                            s.accel_clipped, s.gyro_clipped);
         out.push_back(OrientationSample{s.t_s, f->q_nb(), f->p_trace()});
     }
     return out;

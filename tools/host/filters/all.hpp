@@ -7,6 +7,7 @@ namespace emu::host::filters {
 
 FilterInfo seed_ekf_info();       // seed_ekf.cpp
 FilterInfo gekf_info();           // gekf.cpp
+FilterInfo robust_info();         // robust.cpp
 FilterInfo gyro_info();           // baselines.cpp
 FilterInfo accel_info();          // baselines.cpp
 FilterInfo complementary_info();  // complementary.cpp

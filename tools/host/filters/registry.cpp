@@ -30,7 +30,7 @@ double ParamValues::operator()(const std::string& name) const {
 }
 
 const std::vector<FilterInfo>& filter_registry() {
-    static const std::vector<FilterInfo> r = {filters::seed_ekf_info(),      filters::gekf_info(),
+    static const std::vector<FilterInfo> r = {filters::seed_ekf_info(),      filters::gekf_info(),          filters::robust_info(),
                                               filters::gyro_info(),          filters::accel_info(),
                                               filters::complementary_info(), filters::madgwick_info(),
                                               filters::mahony_info()};

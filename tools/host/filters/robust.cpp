@@ -1,0 +1,326 @@
+// robust: the default filter. Gyro strapdown with the accelerometer averaged in the gyro's own
+// frame; an honest uncertainty that grows while the gyro is clipped; the rotation a clipped gyro
+// could not report bridged by the body's inertia.
+//
+// Structure (the split of VQF: Laidig & Seel 2023, "VQF: Highly accurate IMU orientation
+// estimation with bias estimation and magnetic disturbance rejection", Information Fusion 91;
+// our own code and our own gain law):
+//
+//   q_nb = q_a ⊗ q_g
+//   q_g   body → I, the gyro alone: q_g ← q_g ⊗ exp((ω̄ − b)·dt), ω̄ the step's mean rate.
+//   ā_I   the specific force carried into I (a_I = R(q_g)·f_B) and averaged there.
+//   q_a   I → NED, a tilt only: each step it turns R(q_a)·ā_I onto "up" (0, 0, −1).
+//
+// Why averaging in I rejects linear acceleration (the principle): f = g + a_lin, and the mean of
+// a_lin over a window T in an inertial frame is Δv/T. A worn or hand-held sensor's velocity is
+// bounded (|v| ≲ 1–2 m/s), so the mean specific force over seconds is gravity to within
+// 2·v_max/T whatever the taps, steps or vibration did inside the window — as long as the frame
+// the mean is taken in does not turn, and I turns only by the gyro's error. The samples are
+// weighted alike: weighting each by its momentary quality biases the mean when the quality
+// follows the motion's phase (gekf's walk, docs/filters.md). The mean is two first-order stages
+// (attenuation 1/(ωτ)², as VQF's second-order low-pass). A sample the accelerometer clipped is not
+// the specific force, so it is left out.
+//
+// The gyro clipped (ImuSample::gyro_clipped, or |rate| at gyro_range_dps): a clipped axis reads a
+// lower bound on the rate, so while it is clipped the attitude's uncertainty p (rad², of ā_I's
+// direction) grows by clip_rate_sigma_dps per second, and the average's gain rises from its
+// steady dt/tau_s to p/(p + r), r the sample's apparent-tilt variance (larger when |f| is far
+// from 1 g: |f| − 1 g is a lower bound on |a_lin|). When the spell ends, the rotation the gyro
+// missed is bridged (bridge_spell) and the spell is filtered again with it (a replay from the
+// state before the spell), so that what follows starts from the better attitude.
+//
+// Gyro bias: estimated at rest (rate and specific force within thresholds of their 0.5 s means for
+// rest_s; the bias then follows the mean rate), as VQF's rest detection.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "tools/host/filters/all.hpp"
+#include "tools/host/quat.hpp"
+
+namespace emu::host::filters {
+namespace {
+
+class Robust final : public Filter {
+public:
+    ~Robust() override { if (std::getenv("ROBUST_DEBUG")) std::fprintf(stderr, "robust bias %.4f %.4f %.4f deg/s\n", b_(0)*57.3, b_(1)*57.3, b_(2)*57.3); }
+    explicit Robust(const ParamValues& p)
+        : tau_s_(p("tau_s")),
+          r_(std::pow(p("accel_tilt_noise_deg") * quat::kRadPerDeg, 2)),
+          kf_(p("k_f")),
+          s_clip_(p("clip_rate_sigma_dps") * quat::kRadPerDeg),
+          bridge_sigma_(p("bridge_sigma")),
+          e_max_(p("clip_rate_max_dps") * quat::kRadPerDeg),
+          gyro_range_(p("gyro_range_dps") * quat::kRadPerDeg),
+          f_window_s_(p("f_window_s")),
+          rest_w_(p("rest_gyro_dps") * quat::kRadPerDeg),
+          rest_a_(p("rest_accel_g")),
+          rest_s_(p("rest_s")),
+          bias_tau_(p("bias_tau_s")),
+          gyro_delay_s_(p("gyro_delay_s")),
+
+          bias_max_(p("bias_max_dps") * quat::kRadPerDeg) {}
+
+    void set_sensor_axes(const Eigen::Matrix3d& body_from_sensor) override { b_from_s_ = body_from_sensor; }
+
+    void start(const Eigen::Vector3d& a, const Eigen::Vector3d& w) override {
+        x_.q_g = quat::tilt_from_down(-a);  // I = NED at the start
+        x_.q_a = Eigen::Quaterniond::Identity();
+        x_.acc1 = x_.acc2 = x_.q_g * a;
+        x_.p = 0.0;
+        w_prev_ = w;
+        b_.setZero();
+        lp_w_ = w;
+        lp_a_ = a;
+        rest_for_s_ = 0;
+        const Eigen::Vector3d v = b_from_s_.transpose() * w;
+        for (int j = 0; j < 3; ++j) {
+            spell_[j] = Spell{};
+            spell_[j].prev1 = spell_[j].prev2 = std::abs(v(j));
+        }
+        buffering_ = false;
+    }
+
+    void step(const Eigen::Vector3d& a, const Eigen::Vector3d& w_m, double dt) override {
+        step_flagged(a, w_m, dt, 0, 0);
+    }
+
+    // The accelerometer's clip flags need no rule of their own: a sample at full scale (±2 g) has
+    // |f| ≥ 2 g, so the apparent-tilt noise below already counts at least 1 g of linear
+    // acceleration in it and in its neighbours (f_window_s).
+    void step_flagged(const Eigen::Vector3d& a, const Eigen::Vector3d& w_m, double dt, std::uint8_t /*aclip*/,
+                      std::uint8_t gclip_in) override {
+        const std::uint8_t gclip = gclip_in | clip_bits(w_m, gyro_range_);
+        // The step's rate: the mean of its two samples (trapezoidal), less the bias.
+        // The recent size of | |f| − 1 g | (its mean square over ~f_window_s): motion acceleration
+        // lasts, so a sample near 1 g in the middle of a shake is no better than its neighbours.
+        const double dev = a.norm() - 1.0;
+        f_ms_ += std::min(1.0, dt / f_window_s_) * (dev * dev - f_ms_);
+        const double x = std::clamp(gyro_delay_s_ / dt - 0.5, -0.5, 1.0);
+        const Input in{w_m + x * (w_m - w_prev_) - b_, a, dt, a.norm() > 1e-6, f_ms_};
+        w_prev_ = w_m;
+
+        if (!buffering_ && (gclip || any_spell())) {
+            buffering_ = true;
+            before_ = x_;
+            t_buf_ = 0;
+            inputs_.clear();
+            bridges_.clear();
+        }
+        int clipped_axes = 0;
+        follow_spells(w_m, gclip, t_buf_ + dt, dt);  // also keeps each axis's last two rates
+        if (buffering_) {
+            for (int j = 0; j < 3; ++j) clipped_axes += (gclip >> j) & 1;
+            inputs_.push_back(in);
+            t_buf_ += dt;
+        }
+        advance(x_, in, Eigen::Vector3d::Zero(), clipped_axes * std::pow(s_clip_ * dt, 2));
+        if (buffering_ && (!any_spell() || t_buf_ > kMaxReplay_s)) replay();
+        update_rest_bias(a, w_m, dt);
+    }
+
+    Eigen::Quaterniond q_nb() const override { return quat::mul(x_.q_a, x_.q_g).normalized(); }
+    double p_trace() const override { return x_.p; }
+
+private:
+    struct State {
+        Eigen::Quaterniond q_g = Eigen::Quaterniond::Identity(), q_a = Eigen::Quaterniond::Identity();
+        Eigen::Vector3d acc1 = Eigen::Vector3d::Zero(), acc2 = Eigen::Vector3d::Zero();  // the two stages, in I
+        double p = 0;  // excess variance of acc2's direction over the steady average, rad²
+    };
+    struct Input {
+        Eigen::Vector3d w;  // the step's rate, bias removed, body, rad/s
+        Eigen::Vector3d a;  // specific force at the step's end, body, g
+        double dt;
+        bool use_accel;
+        double f_ms;      // mean square of | |f| − 1 g | over the last f_window_s, g²
+    };
+
+    // One step of the filter proper: the gyro (plus a bridged rotation), the average, the tilt.
+    void advance(State& x, const Input& in, const Eigen::Vector3d& extra_rot, double p_add) const {
+        x.q_g = quat::mul(x.q_g, quat::exp_rotvec(in.w * in.dt + extra_rot)).normalized();
+        x.p += p_add;
+        if (in.use_accel) {
+            // The apparent-tilt variance is stated per 100 Hz sample: motion acceleration is not
+            // white, so more samples per second carry no more information (gekf's rule).
+            const double fn = in.a.norm();
+            const double r = (r_ + kf_ * kf_ * std::max(std::pow(fn - 1.0, 2), in.f_ms)) * (0.01 / in.dt);
+            const double kx = x.p / (x.p + r);
+            const double k = std::max(std::min(0.5, in.dt / tau_s_), kx);
+            x.p *= 1.0 - kx;
+            x.acc1 += k * (x.q_g * in.a - x.acc1);
+            x.acc2 += k * (x.acc1 - x.acc2);
+        }
+        const Eigen::Vector3d n = (x.q_a * x.acc2).normalized();
+        if (1.0 - n.z() > 1e-12)  // the shortest rotation from n to (0, 0, −1)
+            x.q_a = quat::mul(Eigen::Quaterniond(1.0 - n.z(), -n.y(), n.x(), 0.0).normalized(), x.q_a).normalized();
+    }
+
+    std::uint8_t clip_bits(const Eigen::Vector3d& v_b, double range) const {
+        if (!(range > 0)) return 0;
+        const Eigen::Vector3d v_s = b_from_s_.transpose() * v_b;
+        std::uint8_t bits = 0;
+        for (int i = 0; i < 3; ++i)
+            if (std::abs(v_s(i)) >= range * (1.0 - 1e-3)) bits |= static_cast<std::uint8_t>(1u << i);
+        return bits;
+    }
+
+    // The rate is smooth (bounded angular acceleration), so across a spell of t seconds beyond
+    // full scale it follows the parabola that leaves full scale with the slope it had on the way
+    // in and returns with the slope it has on the way out (s̄ the mean of the two, each from the
+    // two samples on its side of the spell): an excess e(τ) = s̄/t·τ(t − τ) over full scale, a
+    // missed rotation s̄·t²/6 about the sensor axis, known when the spell has ended (the second
+    // sample after it). On BROAD's fast trials at 100 Hz this halves to quarters the error of the
+    // missed rotation against taking full scale as the rate (docs/filters.md).
+    struct Spell {
+        enum { outside, inside, leaving } state = outside;
+        double full = 0, sign = 1, slope_in = 0, t_in = 0, first_after = 0, t_first_after = 0;
+        double prev1 = 0, prev2 = 0;  // |rate| of the last two samples on this axis, rad/s
+    };
+    struct Bridge {
+        int axis;
+        double sign, t_in, t, slope;
+        double rotation(double t0, double t1) const {  // ∫ e over [t0, t1] of buffer time, rad
+            const auto f = [&](double tau) {
+                tau = std::clamp(tau, 0.0, t);
+                return slope / t * (t * tau * tau / 2 - tau * tau * tau / 3);
+            };
+            return t > 0 ? f(t1 - t_in) - f(t0 - t_in) : 0.0;
+        }
+    };
+
+    bool any_spell() const {
+        for (const Spell& sp : spell_)
+            if (sp.state != Spell::outside) return true;
+        return false;
+    }
+
+    void follow_spells(const Eigen::Vector3d& w_m, std::uint8_t gclip, double t_now, double dt) {
+        const Eigen::Vector3d v = b_from_s_.transpose() * w_m;  // sensor axes, rad/s
+        for (int j = 0; j < 3; ++j) {
+            Spell& sp = spell_[j];
+            const double m = std::abs(v(j));
+            const bool clipped = gclip & (1u << j);
+            if (clipped && sp.state != Spell::inside) {
+                if (sp.state == Spell::leaving) bridge_spell(sp, j, sp.first_after, dt);
+                sp.state = Spell::inside;
+                sp.full = m;
+                sp.sign = v(j) >= 0 ? 1.0 : -1.0;
+                sp.slope_in = std::max(0.0, (sp.prev1 - sp.prev2) / dt);
+                sp.t_in = t_now - dt + (sp.slope_in > 0 ? std::min(dt, (m - sp.prev1) / sp.slope_in) : 0.5 * dt);
+            } else if (!clipped && sp.state == Spell::inside) {
+                sp.state = Spell::leaving;
+                sp.first_after = m;
+                sp.t_first_after = t_now;
+            } else if (!clipped && sp.state == Spell::leaving) {
+                bridge_spell(sp, j, m, dt);
+            }
+            sp.prev2 = sp.prev1;
+            sp.prev1 = m;
+        }
+    }
+
+    void bridge_spell(Spell& sp, int j, double after2, double dt) {
+        const double slope_out = std::max(0.0, (sp.first_after - after2) / dt);
+        const double t_out =
+            sp.t_first_after - (slope_out > 0 ? std::min(dt, (sp.full - sp.first_after) / slope_out) : 0.5 * dt);
+        const double t = std::max(0.0, t_out - sp.t_in);
+        // At most clip_rate_max_dps beyond full scale at the parabola's top (s̄·t/4).
+        const double slope = std::min(0.5 * (sp.slope_in + slope_out), t > 0 ? 4 * e_max_ / t : 0.0);
+        bridges_.push_back({j, sp.sign, sp.t_in, t, slope});
+        sp.state = Spell::outside;
+    }
+
+    // The spells are over: filter them again from the state before them, with the bridged
+    // rotations (rotations about two axes do not commute, so they go in step by step) and an
+    // uncertainty of bridge_sigma of each instead of the clipped rate's.
+    void replay() {
+        State x = before_;
+        double t = 0;
+        for (const Input& in : inputs_) {
+            Eigen::Vector3d extra = Eigen::Vector3d::Zero();
+            double p_add = 0;
+            for (const Bridge& b : bridges_) {
+                const double rot = b.rotation(t, t + in.dt);
+                extra += b.sign * rot * b_from_s_.col(b.axis);
+                p_add += bridge_sigma_ * bridge_sigma_ * rot * (b.slope * b.t * b.t / 6);
+            }
+            advance(x, in, extra, p_add);
+            t += in.dt;
+        }
+        x_ = x;
+        buffering_ = false;
+        // A spell still open (the replay was forced by its length) goes on in a new buffer.
+        for (Spell& sp : spell_) sp.t_in -= t_buf_, sp.t_first_after -= t_buf_;
+        if (any_spell()) {
+            buffering_ = true;
+            before_ = x_;
+            t_buf_ = 0;
+            inputs_.clear();
+            bridges_.clear();
+        }
+    }
+
+    // Rest: rate and specific force stay within thresholds of their 0.5 s means for rest_s; the
+    // bias then follows the mean rate with time constant bias_tau_s.
+    void update_rest_bias(const Eigen::Vector3d& a, const Eigen::Vector3d& w_m, double dt) {
+        const double k = std::min(1.0, dt / 0.5);
+        lp_w_ += k * (w_m - lp_w_);
+        lp_a_ += k * (a - lp_a_);
+        const bool still = (w_m - lp_w_).norm() < rest_w_ && (a - lp_a_).norm() < rest_a_ && lp_w_.norm() < 3 * rest_w_;
+        rest_for_s_ = still ? rest_for_s_ + dt : 0.0;
+        if (rest_for_s_ >= rest_s_) {
+            b_ += std::min(1.0, dt / bias_tau_) * (lp_w_ - b_);
+            for (int i = 0; i < 3; ++i) b_(i) = std::clamp(b_(i), -bias_max_, bias_max_);
+        }
+    }
+
+    static constexpr double kMaxReplay_s = 2.0;  // a spell longer than this is replayed in parts
+
+    const double tau_s_, r_, kf_, s_clip_, bridge_sigma_, e_max_, gyro_range_, f_window_s_, rest_w_, rest_a_,
+        rest_s_, bias_tau_, gyro_delay_s_, bias_max_;
+    Eigen::Matrix3d b_from_s_ = Eigen::Matrix3d::Identity();
+    State x_, before_;
+    Eigen::Vector3d w_prev_ = Eigen::Vector3d::Zero();
+    Eigen::Vector3d b_ = Eigen::Vector3d::Zero(), lp_w_ = Eigen::Vector3d::Zero(), lp_a_ = Eigen::Vector3d::Zero();
+    double rest_for_s_ = 0;
+    double f_ms_ = 0;
+    Spell spell_[3];
+    bool buffering_ = false;
+    double t_buf_ = 0;
+    std::vector<Input> inputs_;
+    std::vector<Bridge> bridges_;
+};
+
+}  // namespace
+
+FilterInfo robust_info() {
+    FilterInfo i;
+    i.name = "robust";
+    i.description = "gyro strapdown, accelerometer averaged in the gyro frame, clipped-gyro aware (our design)";
+    i.params = {
+        {"tau_s", 3.0, "accelerometer averaging time in steady state, s (VQF's tauAcc: 3)"},
+        {"accel_tilt_noise_deg", 5.0, "apparent-tilt noise of one 100 Hz accelerometer sample, deg"},
+        {"k_f", 3.0, "extra apparent-tilt noise per g of recent | |f| − 1 g |, rad/g (tuned; 1: the bare geometry)"},
+        {"clip_rate_sigma_dps", 1000.0, "while the gyro is clipped, the attitude's uncertainty grows this fast, deg/s"},
+        {"bridge_sigma", 0.5, "uncertainty of a bridged rotation, as a fraction of it"},
+        {"clip_rate_max_dps", 2000.0, "a bridge's top is at most this far beyond full scale, deg/s"},
+        {"gyro_range_dps", 0.0, "gyro full scale: |rate| at it counts as clipped (0: the data's flags only), deg/s"},
+        {"f_window_s", 0.3, "how long | |f| − 1 g | is remembered in the apparent-tilt noise, s"},
+        {"rest_gyro_dps", 2.0, "rest: rate within this of its 0.5 s mean, deg/s (VQF: 2)"},
+        {"rest_accel_g", 0.05, "rest: specific force within this of its 0.5 s mean, g (VQF: 0.5 m/s²)"},
+        {"rest_s", 1.5, "rest: that long, s (VQF: 1.5)"},
+        {"bias_tau_s", 3.0, "at rest the bias follows the mean rate with this time constant, s"},
+        {"gyro_delay_s", 0.004, "the gyro's samples lag the accelerometer's by this much (its filter's group delay), s"},
+        {"bias_max_dps", 10.0, "bias estimates are clamped to ±this, deg/s"},
+    };
+    i.has_p_trace = true;
+    i.make = [](const ParamValues& p) { return std::make_unique<Robust>(p); };
+    return i;
+}
+
+}  // namespace emu::host::filters

@@ -12,7 +12,7 @@ host:
   - {at_s: 6000, send: "\0t"}  # "\0" wakes the sleeping UART (U1MODE.WAKE), "t" starts the transfer
 analysis:                  # the PC side: decode, calibrate, fuse, score (docs/scenarios.md)
   calibration: calibration/seed_board.json   # measured by emu results from calib_*.yaml
-  filter: gekf
+  filter: robust
 expect:
   fifo_overflows: 0         # once the flash is full the logger stops and puts the sensors in standby
   accel_max_fill: 13        # 11-12 samples per 0.1 s tick with the seed's +10 % accelerometer clock

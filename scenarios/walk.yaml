@@ -19,7 +19,7 @@ host:                      # what the PC sends over the UART, and when
   - {at_s: 0.5, send: "\0r"}
 analysis:                  # the PC side: decode, calibrate, fuse, score (docs/scenarios.md)
   calibration: calibration/seed_board.json   # measured by emu results from calib_*.yaml
-  filter: gekf
+  filter: robust
 expect:
   fifo_overflows: 0
   accel_max_fill: 13        # 11-12 samples per 0.1 s tick with the seed's +10 % accelerometer clock

@@ -74,11 +74,16 @@ struct FilterInfo {
     std::vector<ParamSpec> params;
     bool has_p_trace = false;
     std::function<std::unique_ptr<Filter>(const ParamValues&)> make;
+    // A smoother: fuse() also runs the filter made by make_backward over the samples in reverse
+    // (gyro negated) and combines the two estimates' gravity directions, each weighted by
+    // 1/(p_trace + smooth_floor); heading from the forward pass. Offline only, as emu fuse is.
+    std::function<std::unique_ptr<Filter>(const ParamValues&)> make_backward;
+    double smooth_floor = 0;
 };
 
 // The filter `emu fuse`, `emu run` (the scenario's analysis.filter) and `emu results` use when
 // none is named: one place, so that changing the default changes it everywhere.
-inline constexpr const char* kDefaultFilter = "gekf";
+inline constexpr const char* kDefaultFilter = "robust";
 
 // All filters, in the order `emu fuse --list` prints them.
 const std::vector<FilterInfo>& filter_registry();

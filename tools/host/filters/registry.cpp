@@ -61,6 +61,45 @@ ParamValues resolve_params(const FilterInfo& info, const FilterParams& given) {
     return v;
 }
 
+namespace {
+
+// The backward pass of a smoother (FilterInfo::make_backward) and its combination with the
+// forward estimates in `out`: the gravity direction is the weighted mean of the two (weights
+// 1/(p + floor)), the heading the forward pass's (the backward pass has its own, arbitrary).
+void smooth_backward(const FilterInfo& info, const ParamValues& pv, const std::vector<ImuSample>& samples,
+                     const Eigen::Matrix3d& b_from_s, double rate_hz, std::vector<OrientationSample>& out) {
+    std::unique_ptr<Filter> f = info.make_backward(pv);
+    f->set_sensor_axes(b_from_s);
+    const auto gravity_like = [](const ImuSample& s) { return s.accel_g.norm() > 0.5 && s.accel_g.norm() < 1.5; };
+    const std::size_t n = samples.size();
+    std::size_t k1 = n - 1;
+    while (k1 > 0 && !gravity_like(samples[k1])) --k1;
+    const auto accel_b = [&](const ImuSample& s) -> Eigen::Vector3d { return b_from_s * s.accel_g; };
+    const auto gyro_back = [&](const ImuSample& s) -> Eigen::Vector3d {
+        return -(b_from_s * (s.gyro_dps * quat::kRadPerDeg));
+    };
+    const double floor = info.smooth_floor;
+    for (std::size_t i = n; i-- > 0;) {
+        const ImuSample& s = samples[i];
+        if (i == n - 1)
+            f->start(accel_b(samples[k1]), gyro_back(samples[k1]));
+        else if (i < k1)
+            f->step_flagged(accel_b(s), gyro_back(s), rate_hz > 0 ? 1.0 / rate_hz : samples[i + 1].t_s - s.t_s,
+                            s.accel_clipped, s.gyro_clipped);
+        OrientationSample& o = out[i];
+        const double pf = std::isfinite(o.p_trace) ? o.p_trace : 0.0, pb = f->p_trace();
+        const double wf = 1.0 / (pf + floor), wb = 1.0 / (pb + floor);
+        const Eigen::Vector3d df = quat::down_in_body(o.q_nb), db = quat::down_in_body(f->q_nb());
+        const Eigen::Vector3d d = (wf * df + wb * db).normalized();
+        // q = q_f ⊗ δ with δ the shortest rotation taking d to d_f, so that down_in_body(q) = d.
+        const Eigen::Quaterniond delta = Eigen::Quaterniond::FromTwoVectors(d, df);
+        o.q_nb = quat::mul(o.q_nb, delta).normalized();
+        o.p_trace = 1.0 / (wf + wb) - floor;
+    }
+}
+
+}  // namespace
+
 std::vector<OrientationSample> fuse(const ImuSeries& series, const std::string& filter, const FilterParams& params,
                                     const Mount& mount, double rate_hz) {
     const FilterInfo& info = find_filter(filter);
@@ -98,6 +137,7 @@ std::vector<OrientationSample> fuse(const ImuSeries& series, const std::string& 
                             s.accel_clipped, s.gyro_clipped);
         out.push_back(OrientationSample{s.t_s, f->q_nb(), f->p_trace()});
     }
+    if (info.make_backward) smooth_backward(info, pv, samples, b_from_s, rate_hz, out);
     return out;
 }
 

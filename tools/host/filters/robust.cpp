@@ -1,13 +1,14 @@
 // robust: the default filter. Gyro strapdown with the accelerometer averaged in the gyro's own
 // frame; an honest uncertainty that grows while the gyro is clipped; the rotation a clipped gyro
-// could not report bridged by the body's inertia.
+// could not report bridged by the body's inertia; run forward and backward over the recording
+// and combined (a two-filter smoother: emu fuse works offline).
 //
 // Structure (the split of VQF: Laidig & Seel 2023, "VQF: Highly accurate IMU orientation
 // estimation with bias estimation and magnetic disturbance rejection", Information Fusion 91;
 // our own code and our own gain law):
 //
 //   q_nb = q_a ⊗ q_g
-//   q_g   body → I, the gyro alone: q_g ← q_g ⊗ exp((ω̄ − b)·dt), ω̄ the step's mean rate.
+//   q_g   body → I, the gyro alone: q_g ← q_g ⊗ exp((ω − b)·dt), ω the rate at the step's middle.
 //   ā_I   the specific force carried into I (a_I = R(q_g)·f_B) and averaged there.
 //   q_a   I → NED, a tilt only: each step it turns R(q_a)·ā_I onto "up" (0, 0, −1).
 //
@@ -18,23 +19,33 @@
 // the mean is taken in does not turn, and I turns only by the gyro's error. The samples are
 // weighted alike: weighting each by its momentary quality biases the mean when the quality
 // follows the motion's phase (gekf's walk, docs/filters.md). The mean is two first-order stages
-// (attenuation 1/(ωτ)², as VQF's second-order low-pass). A sample the accelerometer clipped is not
-// the specific force, so it is left out.
+// (attenuation 1/(ωτ)², as VQF's second-order low-pass).
+//
+// The gyro's group delay: a MEMS gyro's samples are its digital low-pass filter's output, which
+// lags the motion (IMU-3000 register map, DLPF_CFG table: 4.8 ms at the logger's 42 Hz; our
+// model's 2nd-order Butterworth at 42 Hz: 5.4 ms). The rate for the step from t−dt to t is the
+// rate at t − dt/2 + gyro_delay_s, interpolated between the step's two samples (0 gives the
+// trapezoidal rule of the other filters). On BROAD, 4 ms is best on all eight trials
+// (docs/filters.md).
 //
 // The gyro clipped (ImuSample::gyro_clipped, or |rate| at gyro_range_dps): a clipped axis reads a
 // lower bound on the rate, so while it is clipped the attitude's uncertainty p (rad², of ā_I's
 // direction) grows by clip_rate_sigma_dps per second, and the average's gain rises from its
-// steady dt/tau_s to p/(p + r), r the sample's apparent-tilt variance (larger when |f| is far
-// from 1 g: |f| − 1 g is a lower bound on |a_lin|). When the spell ends, the rotation the gyro
-// missed is bridged (bridge_spell) and the spell is filtered again with it (a replay from the
-// state before the spell), so that what follows starts from the better attitude.
+// steady dt/tau_s to p/(p + r), r the sample's apparent-tilt variance: larger when | |f| − 1 g |
+// has been large over the last f_window_s (it is a lower bound on |a_lin|, and motion
+// acceleration lasts). A clipped accelerometer sample has |f| ≥ 2 g, so the same rule counts at
+// least 1 g of linear acceleration in it and its neighbours. When the gyro's spell ends, the
+// rotation it missed is bridged (bridge_spell) and the spell is filtered again with it (a replay
+// from the state before the spell), so that what follows starts from the better attitude.
+//
+// Smoothing: the backward pass meets each clipped spell from its other end, where its own error
+// is small; the two estimates of gravity are weighted by 1/(p + (1°)²) (fuse(),
+// FilterInfo::make_backward). On BROAD's fast rotation at 100 Hz this more than halves the error.
 //
 // Gyro bias: estimated at rest (rate and specific force within thresholds of their 0.5 s means for
 // rest_s; the bias then follows the mean rate), as VQF's rest detection.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -47,7 +58,6 @@ namespace {
 
 class Robust final : public Filter {
 public:
-    ~Robust() override { if (std::getenv("ROBUST_DEBUG")) std::fprintf(stderr, "robust bias %.4f %.4f %.4f deg/s\n", b_(0)*57.3, b_(1)*57.3, b_(2)*57.3); }
     explicit Robust(const ParamValues& p)
         : tau_s_(p("tau_s")),
           r_(std::pow(p("accel_tilt_noise_deg") * quat::kRadPerDeg, 2)),
@@ -95,12 +105,12 @@ public:
     void step_flagged(const Eigen::Vector3d& a, const Eigen::Vector3d& w_m, double dt, std::uint8_t /*aclip*/,
                       std::uint8_t gclip_in) override {
         const std::uint8_t gclip = gclip_in | clip_bits(w_m, gyro_range_);
-        // The step's rate: the mean of its two samples (trapezoidal), less the bias.
+        // The step's rate: at its middle shifted by the gyro's delay (see above), less the bias.
         // The recent size of | |f| − 1 g | (its mean square over ~f_window_s): motion acceleration
         // lasts, so a sample near 1 g in the middle of a shake is no better than its neighbours.
         const double dev = a.norm() - 1.0;
         f_ms_ += std::min(1.0, dt / f_window_s_) * (dev * dev - f_ms_);
-        const double x = std::clamp(gyro_delay_s_ / dt - 0.5, -0.5, 1.0);
+        const double x = std::clamp(gyro_delay_s_ / dt - 0.5, -1.5, 1.0);
         const Input in{w_m + x * (w_m - w_prev_) - b_, a, dt, a.norm() > 1e-6, f_ms_};
         w_prev_ = w_m;
 
@@ -320,6 +330,13 @@ FilterInfo robust_info() {
     };
     i.has_p_trace = true;
     i.make = [](const ParamValues& p) { return std::make_unique<Robust>(p); };
+    // The backward pass runs time in reverse: the gyro's lag becomes a lead.
+    i.make_backward = [](const ParamValues& p) {
+        ParamValues b = p;
+        b.all["gyro_delay_s"] = -p("gyro_delay_s");
+        return std::make_unique<Robust>(b);
+    };
+    i.smooth_floor = std::pow(1.0 * quat::kRadPerDeg, 2);
     return i;
 }
 

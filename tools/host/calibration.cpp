@@ -80,7 +80,7 @@ void write_calibration(const std::string& path, const Calibration& c) {
 }
 
 ImuSeries apply_calibration(const ImuSeries& s, const Calibration& c) {
-    ImuSeries out = s;
+    ImuSeries out = s;  // t_s and the clipped bits as they were
     for (auto& x : out.samples) {
         if (c.accel) x.accel_g = c.accel->apply(x.accel_g);
         if (c.gyro) x.gyro_dps = c.gyro->apply(x.gyro_dps);

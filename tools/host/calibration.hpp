@@ -47,7 +47,9 @@ struct Calibration {
 Calibration read_calibration(const std::string& path);
 // Writes cal.json with the parts present. Throws CalibrationError if it cannot.
 void write_calibration(const std::string& path, const Calibration& cal);
-// The series with the calibration applied to each sample (parts absent: unchanged).
+// The series with the calibration applied to each sample (parts absent: unchanged). The clipped
+// bits are kept: a calibrated full-scale value is still only a bound (so are the decoder's,
+// tools/host/timebase.hpp's sample_clipped, which reads them from the raw word).
 ImuSeries apply_calibration(const ImuSeries& series, const Calibration& cal);
 
 // ---- static stretches ----------------------------------------------------------------------

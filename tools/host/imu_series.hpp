@@ -2,9 +2,11 @@
 // accelerometer in g and gyro in deg/s, both in the sensor frame S (docs/conventions.md).
 // `emu decode` writes it, `emu calibrate` and `emu fuse` read it.
 //
-// imu.csv: a header line `t_s,ax_g,ay_g,az_g,gx_dps,gy_dps,gz_dps`, then one row per grid
-// point. The reader finds columns by name (tools/host/csv.hpp), so extra columns are ignored
-// and truth.csv / truth_accel.csv-style files with these columns read as well.
+// imu.csv: a header line `t_s,ax_g,ay_g,az_g,gx_dps,gy_dps,gz_dps,accel_clipped,gyro_clipped`,
+// then one row per grid point; the last two are ImuSample's bit masks (integers 0..7, bit 0 = x).
+// The reader finds columns by name (tools/host/csv.hpp), so extra columns are ignored, the two
+// clip columns are optional (absent: 0), and truth.csv / truth_accel.csv-style files with these
+// columns read as well.
 #pragma once
 
 #include <cstdint>
@@ -31,8 +33,9 @@ struct ImuSeries {
     std::vector<ImuSample> samples;  // in time order
 };
 
-// Reads imu.csv (columns t_s, ax_g, ay_g, az_g, gx_dps, gy_dps, gz_dps, found by name).
-// Throws CsvError naming the file and line on a missing file, column or bad number.
+// Reads imu.csv (columns t_s, ax_g, ay_g, az_g, gx_dps, gy_dps, gz_dps, found by name; and
+// accel_clipped, gyro_clipped when present). Throws CsvError naming the file and line on a
+// missing file, column or bad number, or the row of a clip mask that is not an integer 0..7.
 ImuSeries read_imu_csv(const std::string& path);
 
 // Writes imu.csv with the header above; numbers with enough digits to read back exactly

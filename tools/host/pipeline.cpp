@@ -60,20 +60,20 @@ std::vector<ImuSeries> split_segments(const ImuSeries& imu, const DecodedLog& lo
     return parts;
 }
 
-// Samples with an axis at full scale: the sensor clipped, and no filter can recover the motion.
-// MMA8451Q: 14-bit left-justified, -8192..8191 counts (datasheet, OUT_X_MSB/LSB); IMU-3000:
-// 16-bit, -32768..32767 (datasheet, GYRO_XOUT_H/L).
-std::uint64_t saturated(const SensorLog& s, bool accel) {
+// Raw samples with an axis at full scale (units::accel_at_full_scale, gyro_at_full_scale: the
+// converter's end counts): the sensor clipped, and no filter can recover the motion.
+std::uint64_t saturated(const SensorLog& s, SensorKind kind) {
     std::uint64_t n = 0;
     for (const auto& t : s.ticks)
-        for (const auto& w : t.samples) {
-            bool clip = false;
-            for (std::int16_t v : w) {
-                const int x = accel ? (v >> 2) : v;
-                clip = clip || (accel ? (x >= 8191 || x <= -8192) : (x >= 32767 || x <= -32768));
-            }
-            n += clip ? 1 : 0;
-        }
+        for (const auto& w : t.samples) n += sample_clipped(w, kind) ? 1 : 0;
+    return n;
+}
+
+// Grid rows with any axis of that sensor flagged (ImuSample's clipped bits: a raw sample at full
+// scale among those the row is made from).
+std::uint64_t rows_clipped(const ImuSeries& imu, SensorKind kind) {
+    std::uint64_t n = 0;
+    for (const auto& x : imu.samples) n += (kind == SensorKind::accel ? x.accel_clipped : x.gyro_clipped) ? 1 : 0;
     return n;
 }
 
@@ -98,7 +98,7 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
                         {"length_s", g.length_counts ? Json(g.length_s()) : Json(nullptr)},
                         {"t_s", log.tick_time_s(g.before_tick)}});
     pc["gaps"] = gaps;
-    pc["saturated"] = {{"accel", saturated(log.accel, true)}, {"gyro", saturated(log.gyro, false)}};
+    pc["saturated"] = {{"accel", saturated(log.accel, SensorKind::accel)}, {"gyro", saturated(log.gyro, SensorKind::gyro)}};
 
     Calibration cal;
     const bool have_cal = !o.calibration_path.empty();
@@ -109,6 +109,7 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     pc["accel_rate_hz"] = number_or_null(tb.accel_rate_hz);  // null: no sample, not measured
     pc["gyro_rate_hz"] = number_or_null(tb.gyro_rate_hz);
     pc["rows"] = imu.samples.size();
+    pc["samples_clipped"] = {{"accel", rows_clipped(imu, SensorKind::accel)}, {"gyro", rows_clipped(imu, SensorKind::gyro)}};
     pc["calibration"] = have_cal ? o.calibration_path : "";
     write_ticks_csv((fs::path(dir) / "ticks.csv").string(), log);
 

@@ -17,6 +17,16 @@ Eigen::Vector3d sample_units(const std::array<std::int16_t, 3>& w, SensorKind ki
     return cal ? cal->apply(v) : v;
 }
 
+std::uint8_t sample_clipped(const std::array<std::int16_t, 3>& w, SensorKind kind) {
+    std::uint8_t bits = 0;
+    for (int a = 0; a < 3; ++a) {
+        const std::int16_t x = w[static_cast<std::size_t>(a)];
+        if (kind == SensorKind::accel ? units::accel_at_full_scale(x) : units::gyro_at_full_scale(x))
+            bits = static_cast<std::uint8_t>(bits | (1u << a));
+    }
+    return bits;
+}
+
 namespace {
 
 bool gap_before(const std::vector<GapData>& gaps, std::uint32_t tick) {
@@ -129,6 +139,7 @@ SensorTimeline estimate_timeline(const SensorLog& log, SensorKind kind, const Se
             for (const auto& w : log.ticks[i].samples) {
                 tl.t_s.push_back(t0s[si] + static_cast<double>(j++) * p);
                 tl.value.push_back(sample_units(w, kind, cal));
+                tl.clipped.push_back(sample_clipped(w, kind));
             }
     }
     return tl;
@@ -144,8 +155,9 @@ public:
         for (std::size_t s = 0; s < tl.segment_start.size(); ++s)
             seg_end_[s] = s + 1 < tl.segment_start.size() ? tl.segment_start[s + 1] : tl.t_s.size();
     }
-    // Value at t (non-decreasing between calls); false if t is not between two samples of one segment.
-    bool at(double t, Eigen::Vector3d& v) {
+    // Value at t (non-decreasing between calls) and the OR of the clipped bits of the samples
+    // with a non-zero weight in it; false if t is not between two samples of one segment.
+    bool at(double t, Eigen::Vector3d& v, std::uint8_t& clipped) {
         while (s_ < seg_end_.size() && (seg_end_[s_] == 0 || tl_.t_s[seg_end_[s_] - 1] < t)) ++s_;
         if (s_ >= seg_end_.size()) return false;
         const std::size_t b = tl_.segment_start[s_], e = seg_end_[s_];
@@ -155,6 +167,7 @@ public:
         const double t0 = tl_.t_s[i_], t1 = tl_.t_s[i_ + 1];
         const double w = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
         v = (1 - w) * tl_.value[i_] + w * tl_.value[i_ + 1];
+        clipped = static_cast<std::uint8_t>((w < 1 ? tl_.clipped[i_] : 0) | (w > 0 ? tl_.clipped[i_ + 1] : 0));
         return true;
     }
 
@@ -185,8 +198,8 @@ ImuSeries resample_linear(const SensorTimeline& accel, const SensorTimeline& gyr
         const double t = static_cast<double>(n) / rate_hz;
         ImuSample s;
         s.t_s = t;
-        const bool a = no_a ? (s.accel_g = nan3, true) : ia.at(t, s.accel_g);
-        const bool g = no_g ? (s.gyro_dps = nan3, true) : ig.at(t, s.gyro_dps);
+        const bool a = no_a ? (s.accel_g = nan3, true) : ia.at(t, s.accel_g, s.accel_clipped);
+        const bool g = no_g ? (s.gyro_dps = nan3, true) : ig.at(t, s.gyro_dps, s.gyro_clipped);
         if (a && g) out.samples.push_back(s);
     }
     return out;
@@ -204,6 +217,7 @@ ImuSeries seed_series(const DecodedLog& log, const Calibration* cal, TimebaseRep
     const SensorCal* cg = cal && cal->gyro ? &*cal->gyro : nullptr;
     bool have_a = false, have_g = false;
     Eigen::Vector3d last_a = Eigen::Vector3d::Zero(), last_g = Eigen::Vector3d::Zero();
+    std::uint8_t last_ca = 0, last_cg = 0;  // the clipped bits of the last sample (a pad holds them)
     // A sensor that gave no sample at all does not hold the other back: nan in its columns.
     const bool no_a = log.accel.sample_count() == 0, no_g = log.gyro.sample_count() == 0;
     const Eigen::Vector3d nan3 = Eigen::Vector3d::Constant(std::nan(""));
@@ -220,22 +234,26 @@ ImuSeries seed_series(const DecodedLog& log, const Calibration* cal, TimebaseRep
         const TickData& a = no_a ? empty : *acc.at(k);
         const TickData& g = no_g ? empty : *gyr.at(k);
         Eigen::Vector3d va[kPerTick], vg[kPerTick];
+        std::uint8_t ca_bits[kPerTick] = {}, cg_bits[kPerTick] = {};
         const auto fill = [&](const TickData& t, SensorKind kind, const SensorCal* c, Eigen::Vector3d* v,
-                              Eigen::Vector3d& last, bool& have) {
+                              std::uint8_t* bits, Eigen::Vector3d& last, std::uint8_t& last_bits, bool& have) {
             for (int i = 0; i < kPerTick; ++i) {
                 if (i < static_cast<int>(t.samples.size())) {
-                    last = sample_units(t.samples[static_cast<std::size_t>(i)], kind, c);
+                    const auto& w = t.samples[static_cast<std::size_t>(i)];
+                    last = sample_units(w, kind, c);
+                    last_bits = sample_clipped(w, kind);
                     have = true;
                 } else if (have) {
                     ++rep.padded;
                 }
                 v[i] = last;
+                bits[i] = last_bits;
             }
             if (t.samples.size() > kPerTick) rep.dropped += t.samples.size() - kPerTick;
         };
-        if (!no_a) fill(a, SensorKind::accel, ca, va, last_a, have_a);
+        if (!no_a) fill(a, SensorKind::accel, ca, va, ca_bits, last_a, last_ca, have_a);
         else std::fill(va, va + kPerTick, nan3);
-        if (!no_g) fill(g, SensorKind::gyro, cg, vg, last_g, have_g);
+        if (!no_g) fill(g, SensorKind::gyro, cg, vg, cg_bits, last_g, last_cg, have_g);
         else std::fill(vg, vg + kPerTick, nan3);
         if (!have_a || !have_g) continue;  // nothing yet to pad with
         for (int i = 0; i < kPerTick; ++i) {
@@ -243,6 +261,8 @@ ImuSeries seed_series(const DecodedLog& log, const Calibration* cal, TimebaseRep
             s.t_s = log.tick_time_s(k) - kTickPeriod_s + i * kTickPeriod_s / kPerTick;
             s.accel_g = va[i];
             s.gyro_dps = vg[i];
+            s.accel_clipped = ca_bits[i];
+            s.gyro_clipped = cg_bits[i];
             out.samples.push_back(s);
         }
     }
@@ -291,6 +311,7 @@ ImuSeries to_imu(const DecodedLog& log, Timebase tb, const Calibration* cal, Tim
             for (auto& t : a.t_s) t -= 1.0 / a.rate_hz;
             a.t_s.erase(a.t_s.begin(), a.t_s.begin() + static_cast<long>(z));
             a.value.erase(a.value.begin(), a.value.begin() + static_cast<long>(z));
+            a.clipped.erase(a.clipped.begin(), a.clipped.begin() + static_cast<long>(z));
             for (std::size_t k = 1; k < a.segment_start.size(); ++k) a.segment_start[k] -= z;
         }
         rep.accel_rate_hz = a.rate_hz;

@@ -3,7 +3,7 @@
 // ways to put the samples on one 100 Hz grid:
 //
 // - seed (the seed's section 4.6 steps 13-15): per tick, exactly 10 samples per sensor (pad
-//   with the last sample when fewer, drop the extras when more), tick k's samples at
+//   with the last sample, and its clipped bits, when fewer; drop the extras when more), tick k's samples at
 //   t = k·T_tick + i·T_tick/10. With the seed_board clocks (≈11 accelerometer and ≈9 gyro
 //   samples per tick) this squeezes and stretches time by ±10 %.
 // - resample (default): each sensor's true rate is estimated from the tick counts, every
@@ -39,6 +39,7 @@ enum class SensorKind { accel, gyro };
 struct SensorTimeline {
     std::vector<double> t_s;
     std::vector<Eigen::Vector3d> value;
+    std::vector<std::uint8_t> clipped;       // per sample, as ImuSample's: bit i = axis i at full scale
     std::vector<std::size_t> segment_start;  // first sample index of each run without a gap
     double rate_hz = 0;                      // estimated sample rate; NaN when the sensor gave no sample
 };
@@ -46,6 +47,10 @@ struct SensorTimeline {
 // Samples of a sensor in units: accel_g / gyro_dps of each register word, then the
 // calibration when given (output = scale · (reading - offset)).
 Eigen::Vector3d sample_units(const std::array<std::int16_t, 3>& words, SensorKind kind, const SensorCal* cal);
+// Bit i set when register word i is at the converter's end (units::accel_at_full_scale,
+// gyro_at_full_scale): ImuSample's accel_clipped / gyro_clipped of that sample. Taken from the
+// raw word, so a calibration does not change it (a calibrated full-scale value is still a bound).
+std::uint8_t sample_clipped(const std::array<std::int16_t, 3>& words, SensorKind kind);
 
 // Estimates the sample rate and each sample's time (resample time base). Ticks are split into
 // segments at lost ticks, at FIFO overflows and at gap records (all break the sample chain);
@@ -62,6 +67,8 @@ SensorTimeline estimate_timeline(const SensorLog& log, SensorKind kind, const Se
 
 // Interpolates two timelines linearly onto t = n / rate_hz where both have samples on both
 // sides within one segment; grid points in a gap are left out (no row), so t_s jumps there.
+// A grid sample's clipped bits are the OR of those of the samples it is made from (the one or
+// two with a non-zero weight): a value interpolated towards a clipped sample is a bound too.
 // A sensor without a single sample (a sensor that never answered) does not hold the other
 // back: the rows follow the other sensor, with nan in the silent one's columns.
 ImuSeries resample_linear(const SensorTimeline& accel, const SensorTimeline& gyro, double rate_hz = 100.0);

@@ -34,6 +34,22 @@ inline double accel_g(std::int16_t word) { return static_cast<double>(word >> 2)
 // The gyro's 16-bit register word in °/s.
 inline double gyro_dps(std::int16_t word) { return static_cast<double>(word) / kGyroLsbPerDps; }
 
+// Full scale: the converter's end counts. A sample there says only "at least this much" (the
+// true value may lie beyond), whatever range the firmware chose: the ends are counts, not g.
+// MMA8451Q: 14-bit two's complement, left-justified in OUT_x_MSB:LSB (datasheet §6, register
+// descriptions of OUT_X_MSB/LSB 0x01-0x06; Table 2, mechanical characteristics: ±2/±4/±8 g at
+// 4096/2048/1024 counts/g), so a sample runs from -8192 to +8191 counts at every FS (-2 g to
+// +1.99976 g at FS = 00).
+// IMU-3000: 16-bit two's complement GYRO_XOUT_H:L (register map, GYRO_XOUT_H/L ... GYRO_ZOUT_H/L,
+// 0x1D-0x22), -32768 to +32767 (±250.1 °/s at 131 LSB/(°/s), FS_SEL = 0).
+constexpr int kAccelCountMin = -8192, kAccelCountMax = 8191;
+constexpr int kGyroCountMin = -32768, kGyroCountMax = 32767;
+inline bool accel_at_full_scale(std::int16_t word) {
+    const int c = word >> 2;
+    return c <= kAccelCountMin || c >= kAccelCountMax;
+}
+inline bool gyro_at_full_scale(std::int16_t word) { return word <= kGyroCountMin || word >= kGyroCountMax; }
+
 // The other way, for tests and hand-made logs: the register word a sensor would give for a
 // value (rounded to the nearest count, saturated at the word's range).
 inline std::int16_t accel_word(double g) {

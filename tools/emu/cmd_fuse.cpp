@@ -115,9 +115,11 @@ HostCommand add_fuse_command(CLI::App& app) {
     c.sub->add_option("--mount", o->mount, "board mount on the segment: roll,pitch,yaw in degrees (ZYX)")
         ->capture_default_str();
     c.sub->add_option("--accel-range-g", o->accel_range_g,
-                      "accelerometer full scale, g: mark |a| at it clipped (for CSVs without accel_clipped)");
+                      "accelerometer full scale, g: mark |a| at it clipped (for CSVs without accel_clipped)")
+        ->type_name("G");
     c.sub->add_option("--gyro-range-dps", o->gyro_range_dps,
-                      "gyro full scale, deg/s: mark |w| at it clipped (for CSVs without gyro_clipped)");
+                      "gyro full scale, deg/s: mark |w| at it clipped (for CSVs without gyro_clipped)")
+        ->type_name("R");
     c.sub->add_option("--rate-hz", o->rate_hz, "sample rate; default: the steps of t_s")->check(CLI::PositiveNumber);
     c.sub->add_flag("--list", o->list, "list the filters, their parameters and defaults");
     c.sub->add_flag("--timing", o->timing, "print the filter's throughput (samples/s) on stderr");

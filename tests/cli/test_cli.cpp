@@ -297,7 +297,7 @@ TEST_CASE("cli: walk.yaml's PC side decodes every tick, finds the clock offset a
     CHECK(s["orientation"]["inclination_rmse_deg"].get<double>() < 2.0);
     CHECK(s["orientation"]["inclination_rmse_deg"].get<double>() > 0.0);
     CHECK(s["motion"]["velocity_rmse_mps"].is_number());
-    CHECK(read_file(out / "imu.csv").rfind("t_s,ax_g,ay_g,az_g,gx_dps,gy_dps,gz_dps\n", 0) == 0);
+    CHECK(read_file(out / "imu.csv").rfind("t_s,ax_g,ay_g,az_g,gx_dps,gy_dps,gz_dps,accel_clipped,gyro_clipped\n", 0) == 0);
     CHECK(read_file(out / "orientation.csv").rfind("t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg,p_trace\n", 0) == 0);
     // The table shows the PC side.
     CHECK(r.output.find("PC decoded") != std::string::npos);

@@ -147,7 +147,7 @@ TEST_CASE("decode (emulator): exit codes - 0 clean, 1 damaged (what is intact st
     CHECK(run_emu("decode '" + dir + "/junk.bin' --out '" + out + "'", err) == 2);
     // The seed's time base through the command.
     CHECK(run_emu("decode '" + dir + "/flash.bin' --out '" + out + "' --timebase seed -q", err) == 0);
-    CHECK(read_text(out).rfind("t_s,ax_g,ay_g,az_g,gx_dps,gy_dps,gz_dps\n0.000000,", 0) == 0);
+    CHECK(read_text(out).rfind("t_s,ax_g,ay_g,az_g,gx_dps,gy_dps,gz_dps,accel_clipped,gyro_clipped\n0.000000,", 0) == 0);
 }
 
 TEST_CASE("decode (emulator): --align-to puts the decoded time on the truth's clock, and the score then holds") {

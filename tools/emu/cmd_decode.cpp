@@ -22,7 +22,9 @@ namespace {
 
 constexpr const char* kHelp =
     "Decodes the logger's data (docs/formats.md) into imu.csv: t_s,ax_g,ay_g,az_g,gx_dps,gy_dps,gz_dps\n"
-    "on one 100 Hz grid, sensor axes, accelerometer in g (4096 counts/g), gyro in deg/s (131 LSB per deg/s).\n"
+    "on one 100 Hz grid, sensor axes, accelerometer in g (4096 counts/g), gyro in deg/s (131 LSB per deg/s),\n"
+    "then accel_clipped,gyro_clipped: per sensor a bit per axis (bit 0 = x) that read its converter's end\n"
+    "count in a sample the row is made from (a bound, not the value; docs/decode.md).\n"
     "INPUT is flash.bin (the 8 MiB flash image) or uart.bin (every byte the PC received, with a t transfer);\n"
     "the format is detected by size and content. Lengths and CRCs are checked; damaged input is decoded as\n"
     "far as it is intact, and the lost ticks are listed (stderr and --json).\n\n"

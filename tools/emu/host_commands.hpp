@@ -1,4 +1,4 @@
-// The PC-side subcommands of `emu` (decode, calibrate, fuse, score, plot). Each lives in its own
+// The PC-side subcommands of `emu` (decode, calibrate, fuse, score, tune, plot, motion, results). Each lives in its own
 // cmd_<name>.cpp, adds its CLI11 subcommand and returns what to run when it is chosen; the
 // work itself is in tools/host (no SystemC), so it runs as well on a real device's capture.
 #pragma once
@@ -22,5 +22,6 @@ HostCommand add_score_command(CLI::App& app);
 HostCommand add_plot_command(CLI::App& app);
 HostCommand add_motion_command(CLI::App& app);
 HostCommand add_results_command(CLI::App& app);
+HostCommand add_tune_command(CLI::App& app);
 
 }  // namespace emu::cli

@@ -1,6 +1,8 @@
 #include "tools/host/pipeline.hpp"
 
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 #include <optional>
 #include <filesystem>
 
@@ -19,9 +21,7 @@ namespace emu::host {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-namespace {
-
-DecodedLog decode_source(const std::string& dir, const std::string& source, std::string& used) {
+DecodedLog decode_run_source(const std::string& dir, const std::string& source, std::string& used) {
     const fs::path uart = fs::path(dir) / "uart.bin", flash = fs::path(dir) / "flash.bin";
     if (source == "uart" || source == "auto") {
         if (fs::exists(uart)) {
@@ -44,12 +44,14 @@ DecodedLog decode_source(const std::string& dir, const std::string& source, std:
     return decode_flash(read_file_bytes(flash.string()));
 }
 
+namespace {
+
 // The longest restart gap searched for when aligning a segment after an unknown gap with the
 // truth, and how much of the segment the correlation uses.
 constexpr double kMaxRestartGap_s = 30.0, kSegmentAnalysis_s = 30.0;
 
-// The rows of each segment of the log (split at unknown gaps): a segment's rows start where its
-// first tick's samples may start, one period before that tick's ISR.
+}  // namespace
+
 std::vector<ImuSeries> split_segments(const ImuSeries& imu, const DecodedLog& log) {
     std::vector<ImuSeries> parts(std::max<std::size_t>(1, log.segments.size()));
     std::size_t k = 0;
@@ -59,6 +61,40 @@ std::vector<ImuSeries> split_segments(const ImuSeries& imu, const DecodedLog& lo
     }
     return parts;
 }
+
+std::vector<ImuSeries> place_segments(const std::vector<ImuSeries>& parts, const std::vector<double>& offsets_s) {
+    if (offsets_s.size() != parts.size())
+        throw std::invalid_argument(fmt::format("place_segments: {} segments but {} time offsets", parts.size(),
+                                                offsets_s.size()));
+    std::vector<ImuSeries> placed;
+    double last_t = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+        ImuSeries sh = shift_time(parts[i], offsets_s[i]);
+        if (i > 0) {  // rows stay in time order: drop those not later than the rows kept so far
+            ImuSeries kept = sh;
+            kept.samples.clear();
+            for (const auto& x : sh.samples)
+                if (x.t_s > last_t) kept.samples.push_back(x);
+            sh = kept;
+        }
+        if (!sh.samples.empty()) last_t = sh.samples.back().t_s;
+        placed.push_back(sh);
+    }
+    return placed;
+}
+
+std::vector<OrientationSample> fuse_segments(const std::vector<ImuSeries>& segments, const std::string& filter,
+                                             const FilterParams& params, const Mount& mount) {
+    std::vector<OrientationSample> all;
+    for (const auto& part : segments) {
+        if (part.samples.size() < 2) continue;
+        const auto e = fuse(part, filter, params, mount);
+        all.insert(all.end(), e.begin(), e.end());
+    }
+    return all;
+}
+
+namespace {
 
 // Samples with an axis at full scale: the sensor clipped, and no filter can recover the motion.
 // MMA8451Q: 14-bit left-justified, -8192..8191 counts (datasheet, OUT_X_MSB/LSB); IMU-3000:
@@ -82,7 +118,7 @@ std::uint64_t saturated(const SensorLog& s, bool accel) {
 Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     Json pc = Json::object();
     std::string used;
-    const DecodedLog log = decode_source(dir, o.source, used);
+    const DecodedLog log = decode_run_source(dir, o.source, used);
     pc["source"] = used;
     pc["ticks"] = log.tick_count();
     pc["clean"] = log.clean();
@@ -140,8 +176,7 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     // aligned with the truth on its own, searching from the previous segment's offset up to
     // kMaxRestartGap_s later (the gap is not negative); with too little rotation to tell, it keeps
     // the previous offset (the gap taken as zero).
-    ImuSeries aligned = shift_time(parts.front(), off.offset_s);
-    std::vector<ImuSeries> shifted{aligned};  // each segment on the truth's clock, for fusing apart
+    std::vector<double> offsets{off.offset_s};  // each segment's, onto the truth's clock
     Json segs = Json::array();
     double prev = off.offset_s;
     for (std::size_t i = 0; i < log.segments.size(); ++i) {
@@ -175,15 +210,7 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
                     if (!so.from_correlation) so = TimeOffset{prev, std::nan(""), false};
                 }
             }
-            ImuSeries sh = shift_time(parts[i], so.offset_s);
-            ImuSeries kept = sh;
-            kept.samples.clear();
-            for (const auto& x : sh.samples)  // rows stay in time order
-                if (aligned.samples.empty() || x.t_s > aligned.samples.back().t_s) {
-                    aligned.samples.push_back(x);
-                    kept.samples.push_back(x);
-                }
-            shifted.push_back(kept);
+            offsets.push_back(so.offset_s);
             prev = so.offset_s;
         }
         segs.push_back({{"first_tick", sg.first_tick},
@@ -197,7 +224,10 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
                         {"time_offset_corr", number_or_null(so.corr)}});
     }
     pc["segments"] = segs;
-    imu = aligned;
+    // Each segment on the truth's clock, for fusing apart; imu.csv is all of them in one.
+    const std::vector<ImuSeries> shifted = place_segments(parts, offsets);
+    imu.samples.clear();
+    for (const auto& part : shifted) imu.samples.insert(imu.samples.end(), part.samples.begin(), part.samples.end());
     write_imu_csv((fs::path(dir) / "imu.csv").string(), imu);
     // A sensor without a sample (its imu.csv columns are nan): nothing to fuse.
     if (log.accel.sample_count() == 0 || log.gyro.sample_count() == 0) {
@@ -209,19 +239,10 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
 
     // Each segment is fused on its own: across a restart nothing is known of the motion, so a
     // filter starts again from the accelerometer's tilt rather than integrate over the hole.
-    const auto fuse_segments = [&](const std::string& filter, const FilterParams& params) {
-        std::vector<OrientationSample> all;
-        for (const auto& part : shifted) {
-            if (part.samples.size() < 2) continue;
-            const auto e = fuse(part, filter, params, o.mount);
-            all.insert(all.end(), e.begin(), e.end());
-        }
-        return all;
-    };
-    const auto est = fuse_segments(o.filter, o.params);
+    const auto est = fuse_segments(shifted, o.filter, o.params, o.mount);
     const bool p_trace = find_filter(o.filter).has_p_trace;
     write_orientation_csv((fs::path(dir) / "orientation.csv").string(), est, p_trace);
-    const auto gyro_only = fuse_segments("gyro", FilterParams{});
+    const auto gyro_only = fuse_segments(shifted, "gyro", FilterParams{}, o.mount);
     write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), gyro_only, false);
     pc["filter"] = o.filter;
     out["pc"] = pc;

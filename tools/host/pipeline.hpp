@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tools/host/filters/filter.hpp"
+#include "tools/host/log_decode.hpp"
 #include "tools/host/timebase.hpp"
 
 namespace emu::host {
@@ -34,6 +35,28 @@ struct PipelineOptions {
     std::vector<double> restart_first_tick_s;
     double score_from_s = 0;            // score estimates from this truth time on
 };
+
+// The pieces of run_pipeline that `emu tune` re-uses to fuse a run folder again with other
+// parameters and get the same figures:
+//
+// The log the PC side decodes in DIR: source "uart" (DIR/uart.bin), "flash" (DIR/flash.bin) or
+// "auto" (the UART transfer when there is a complete one, else the flash image). `used` gets
+// the file's name (summary.json's pc.source). Throws DecodeError naming the file.
+DecodedLog decode_run_source(const std::string& dir, const std::string& source, std::string& used);
+// The rows of each segment of the log (split at unknown gaps), on the decoded clock: a
+// segment's rows start where its first tick's samples may start, one period before that tick's
+// ISR. One series per segment (one if the log has none).
+std::vector<ImuSeries> split_segments(const ImuSeries& imu, const DecodedLog& log);
+// Each segment moved onto the truth's clock by its offset (summary.json's
+// pc.segments[i].time_offset_s); a later segment loses the rows not later than those kept
+// before it, so that the rows stay in time order. Throws std::invalid_argument if the counts
+// differ.
+std::vector<ImuSeries> place_segments(const std::vector<ImuSeries>& parts, const std::vector<double>& offsets_s);
+// Each segment fused on its own (across a restart nothing is known of the motion, so a filter
+// starts again from the accelerometer's tilt), the estimates one after the other; a segment
+// of fewer than two rows gives none.
+std::vector<OrientationSample> fuse_segments(const std::vector<ImuSeries>& segments, const std::string& filter,
+                                             const FilterParams& params, const Mount& mount);
 
 // Throws DecodeError / CsvError / std::invalid_argument with a message naming the file.
 // Returns {"pc": {...decode, time base, alignment...}, "orientation": {...}, "motion": {...}}.

@@ -49,8 +49,15 @@ std::string defaults_label(const TuneResult& r) {
 
 std::string verdict(const TuneResult& r) {
     const std::string maj = point_label(r.axes, r.points[r.majority]);
-    std::string s = fmt::format("chosen by most folds: {} ({} of {}); the defaults ({}) ", maj, r.majority_count,
-                                r.folds.size(), defaults_label(r));
+    std::size_t tied = 0;
+    for (std::size_t p = 0; p < r.points.size(); ++p) {
+        std::size_t n = 0;
+        for (const auto& c : r.choices) n += c.chosen == p;
+        tied += n == r.majority_count;
+    }
+    std::string s = fmt::format("chosen by most folds: {} ({} of {}{}); the defaults ({}) ", maj, r.majority_count,
+                                r.folds.size(), tied > 1 ? fmt::format(", tied with {} more: the first on the grid", tied - 1) : "",
+                                defaults_label(r));
     if (!r.defaults_point) return s + "are not on the grid";
     return s + (*r.defaults_point == r.majority ? "are that point" : "are not that point");
 }

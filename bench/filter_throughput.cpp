@@ -30,6 +30,7 @@ using Clock = std::chrono::steady_clock;
 constexpr double kTargetSamplesPerS = 2e6;  // issue #11, for host::kDefaultFilter
 constexpr double kMinTotal_s = 1.0;
 constexpr int kMinPasses = 3;
+volatile double sink;  // the filters' outputs go here, so that no pass is optimised away
 
 struct BodySample {
     Eigen::Vector3d accel_b_g, gyro_b_rps;
@@ -106,7 +107,7 @@ int main(int argc, char** argv) {
             std::printf("%-14s %22s %22s %10s  %s\n", info.name.c_str(), ra, rb, is_default ? ">=2 M" : "-",
                         is_default ? (ok ? "ok" : "BELOW") : "");
         }
-        std::fprintf(stderr, "(checksum %.6g)\n", checksum);
+        sink = checksum;
         return fail;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "emu_bench_filters: %s\n", e.what());

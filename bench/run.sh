@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs the benchmarks and prints simulated seconds per wall second against the targets
-# (docs/performance.md). Usage: bench/run.sh [build dir, default build/release]
+# (docs/performance.md), then `emu fuse` throughput and the filters' own throughput.
+# Usage: bench/run.sh [build dir, default build/release]
 # or: cmake --build --preset release --target bench
 # Each benchmark runs BENCH_RUNS times (default 5); the best run counts.
 set -euo pipefail
@@ -54,4 +55,10 @@ for filter in $("$emu" fuse --list | awk '/^[a-z]/ { print $1 }'); do
   if (( best < 200000 )); then result=BELOW; fail=1; fi
   printf '%-14s %12d %14d %10s  %s\n' "$filter" "$n" "$best" ">=200000" "$result"
 done
+
+# The filters alone (issue #11: >= 2 M samples/s for the default filter, one core): every
+# filter over BROAD trial 10 as recorded and as the device records it, each repeated for at
+# least 1 s (bench/filter_throughput.cpp). Exit 1 if the default filter is below the target.
+echo
+"$build/bin/emu_bench_filters" "$here/../data/broad/10_undisturbed_slow_translation_A.cols.gz" || fail=1
 exit $fail

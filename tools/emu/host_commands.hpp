@@ -1,6 +1,7 @@
-// The PC-side subcommands of `emu` (decode, calibrate, fuse, score, tune, plot, motion, results). Each lives in its own
-// cmd_<name>.cpp, adds its CLI11 subcommand and returns what to run when it is chosen; the
-// work itself is in tools/host (no SystemC), so it runs as well on a real device's capture.
+// The PC-side subcommands of `emu` (decode, calibrate, fuse, score, tune, plot, motion,
+// results). Each lives in its own cmd_<name>.cpp, adds its CLI11 subcommand and returns what
+// to run when it is chosen; the work itself is in tools/host (no SystemC), so it runs as well
+// on a real device's capture.
 #pragma once
 
 #include <functional>

@@ -248,6 +248,7 @@ TEST_CASE("tune (emu): bad grid text, an unknown parameter, trial, folder or a s
     fails_with("--filter madgwik --grid beta=0.1 --broad 10", "unknown filter 'madgwik'");
     fails_with("--filter madgwick --grid beta=0.1 --broad 99", "--broad 99: no such file, and not a shipped trial");
     fails_with("--filter madgwick --grid beta=0.1 --broad 10", "leave-one-out needs at least two folds");
+    fails_with("--filter madgwick --grid beta=0.1 --broad 10 10", "fold '10' is given twice");
     fails_with("--filter madgwick --grid beta=0.1 --broad 10 --run /nonexistent/run", "/nonexistent/run/summary.json");
     fails_with("--filter madgwick --grid beta=0.1 --broad 10 12 --mount 0,0,0", "no --run was given");
     fs::remove(log);

@@ -132,6 +132,10 @@ TuneResult run_tune(const std::string& filter, const std::vector<GridAxis>& axes
         throw std::invalid_argument(fmt::format("leave-one-out needs at least two folds (trials or runs); got {}",
                                                 folds.size()));
     if (jobs < 1) throw std::invalid_argument(fmt::format("--jobs {}: expected 1 or more", jobs));
+    std::set<std::string> names;
+    for (const auto& f : folds)
+        if (!names.insert(f.name).second)
+            throw std::invalid_argument(fmt::format("fold '{}' is given twice: each trial or run is one fold", f.name));
     for (const auto& f : folds) r.table.reference.push_back(f.reference_deg);
 
     // Task i: point i / folds.size() (the last point: the defaults) on fold i % folds.size().

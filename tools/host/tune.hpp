@@ -89,7 +89,8 @@ std::string point_label(const std::vector<GridAxis>& axes, const FilterParams& p
 // Runs every grid point, and the defaults, on every fold (jobs threads, each task one point on
 // one fold; the figures do not depend on jobs), then the leave-one-out choices. progress(done,
 // total) is called, from one thread at a time, as grid points (the defaults counted as one)
-// finish.
+// finish. Throws std::invalid_argument for fewer than two folds, two folds of one name, or a
+// bad grid (grid_points).
 TuneResult run_tune(const std::string& filter, const std::vector<GridAxis>& axes, const std::vector<TuneFold>& folds,
                     int jobs, const std::function<void(std::size_t done, std::size_t total)>& progress = {});
 

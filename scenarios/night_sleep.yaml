@@ -21,3 +21,4 @@ expect:
   brown_outs: 0
   findings_errors: 0
   max_inclination_rmse_deg: 1    # measured 0.22 deg over 8 h
+  inclination_beats: [gyro, madgwick]

@@ -185,7 +185,8 @@ const std::vector<CheckInfo>& checks() {
     return infos;
 }
 
-Json evaluate_checks(const Json& summary, const std::map<std::string, double>& expect) {
+Json evaluate_checks(const Json& summary, const std::map<std::string, double>& expect,
+                     const std::vector<std::string>& inclination_beats) {
     Json out = Json::object();
     for (const auto& r : rules()) {
         const auto it = expect.find(r.info.name);
@@ -214,6 +215,26 @@ Json evaluate_checks(const Json& summary, const std::map<std::string, double>& e
             }
         }
         out[r.info.name] = c;
+    }
+    // Last, in the order the scenario names the baselines.
+    const double fused = num(summary, {"orientation", "inclination_rmse_deg"}, std::nan(""));
+    const std::string filter = summary.contains("orientation") && summary["orientation"].contains("filter")
+                                   ? summary["orientation"]["filter"].get<std::string>()
+                                   : std::string("the fused estimate");
+    for (const auto& b : inclination_beats) {
+        const double base = num(summary, {"orientation", "baselines", b.c_str(), "inclination_rmse_deg"}, std::nan(""));
+        const bool pass = fused < base;  // strictly; NaN (not measured) fails
+        Json c = {{"value", std::isfinite(fused) ? Json(fused) : Json(nullptr)},
+                  {"threshold", std::isfinite(base) ? Json(base) : Json(nullptr)},
+                  {"pass", pass}};
+        if (!pass)
+            c["why"] = std::isfinite(fused) && std::isfinite(base)
+                           ? fmt::format("inclination RMSE of {} = {:g} deg, not below the {} baseline's {:g} deg", filter,
+                                         fused, b, base)
+                           : fmt::format("{}.{}: not measured (the PC side found no data to score, or no {} baseline; "
+                                         "see pc and orientation in summary.json)",
+                                         kInclinationBeats, b, b);
+        out[std::string(kInclinationBeats) + "." + b] = c;
     }
     return out;
 }

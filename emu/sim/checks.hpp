@@ -24,8 +24,19 @@ struct CheckInfo {
 // Every check, in a fixed order.
 const std::vector<CheckInfo>& checks();
 
-// Evaluates `expect` (and the checks that are on by default) against a summary (which must have the sections the checks read) and
-// returns the `checks` section: {name: {value, threshold, pass, first_t_s?, why}}.
-nlohmann::ordered_json evaluate_checks(const nlohmann::ordered_json& summary, const std::map<std::string, double>& expect);
+// The one check whose argument is a list of names, not a threshold: `expect.inclination_beats:
+// [gyro, madgwick]` passes when the fused inclination RMSE (orientation.inclination_rmse_deg)
+// is strictly below each named baseline's (orientation.baselines.NAME.inclination_rmse_deg,
+// host::baseline_filters()). It reports one entry per baseline, "inclination_beats.NAME", with
+// the fused figure as value and the baseline's as threshold.
+inline constexpr const char* kInclinationBeats = "inclination_beats";
+inline constexpr const char* kInclinationBeatsMeaning =
+    "the fused inclination RMSE is strictly below each named baseline's (gyro alone, Madgwick at its defaults)";
+
+// Evaluates `expect` (and the checks that are on by default) and `inclination_beats` (baseline
+// names, checked by the caller) against a summary (which must have the sections the checks
+// read) and returns the `checks` section: {name: {value, threshold, pass, first_t_s?, why}}.
+nlohmann::ordered_json evaluate_checks(const nlohmann::ordered_json& summary, const std::map<std::string, double>& expect,
+                                       const std::vector<std::string>& inclination_beats = {});
 
 }  // namespace emu::sim

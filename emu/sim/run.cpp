@@ -211,7 +211,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     }
     const double pc_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pc0).count();
 
-    s["checks"] = evaluate_checks(s, spec.expect);
+    s["checks"] = evaluate_checks(s, spec.expect, spec.inclination_beats);
     bool checks_pass = true;
     for (const auto& [name, c] : s["checks"].items()) checks_pass = checks_pass && c["pass"].get<bool>();
     // Error findings fail a run, unless the scenario says how many it expects

@@ -39,6 +39,9 @@ struct RunSpec {
     // what it did configure, for the checks.
     double accel_odr_hz = 100, accel_range_g = 2, gyro_rate_hz = 100, gyro_range_dps = 250;
     std::map<std::string, double> expect;        // named checks and thresholds (emu/sim/checks.hpp)
+    // expect.inclination_beats: the baselines (host::baseline_filters()) the fused inclination
+    // RMSE must be strictly below (emu/sim/checks.hpp, kInclinationBeats).
+    std::vector<std::string> inclination_beats;
     double duration_s = 1.0;
     std::uint64_t seed = 0;
     std::string firmware_path;   // resolved path of the firmware module

@@ -86,8 +86,12 @@ void print_table(const nlohmann::ordered_json& s, const nlohmann::ordered_json& 
                     f(o["roll"]["corr"], 4).c_str(), f(o["roll"]["rel_rms_pct"], 1).c_str(), f(o["roll"]["rmse_deg"], 2).c_str());
         std::printf("  %-26s pitch corr %s  rel RMS %s %%  RMSE %s deg\n", "", f(o["pitch"]["corr"], 4).c_str(),
                     f(o["pitch"]["rel_rms_pct"], 1).c_str(), f(o["pitch"]["rmse_deg"], 2).c_str());
-        std::printf("  inclination     %10s deg RMSE (gyro only %s deg)\n", f(o["inclination_rmse_deg"], 2).c_str(),
-                    f(o["gyro_only"]["inclination_rmse_deg"], 2).c_str());
+        std::string base;
+        if (o.contains("baselines"))
+            for (const auto& [name, b] : o["baselines"].items())
+                base += fmt::format("{}{} {}", base.empty() ? "" : ", ", name == "gyro" ? "gyro only" : name,
+                                    f(b["inclination_rmse_deg"], 2));
+        std::printf("  inclination     %10s deg RMSE (%s deg)\n", f(o["inclination_rmse_deg"], 2).c_str(), base.c_str());
     }
     std::printf("  UART to PC      %10llu bytes\n",
                 static_cast<unsigned long long>(s["uart"]["pc_received_bytes"].get<std::uint64_t>()));
@@ -95,9 +99,9 @@ void print_table(const nlohmann::ordered_json& s, const nlohmann::ordered_json& 
                 static_cast<unsigned long long>(s["findings"]["errors"].get<std::uint64_t>()));
     if (s["cpu"]["crashed"].get<bool>()) std::printf("  CRASH           %s\n", s["cpu"]["crash"].get<std::string>().c_str());
     for (const auto& [name, c] : s["checks"].items()) {
-        std::printf("  check %-24s %s  %s (limit %g)%s\n", name.c_str(), c["pass"].get<bool>() ? "pass" : "FAIL",
+        std::printf("  check %-26s %s  %s (limit %g)%s\n", name.c_str(), c["pass"].get<bool>() ? "pass" : "FAIL",
                     c["value"].is_number() ? fmt::format("{:g}", c["value"].get<double>()).c_str() : "not measured",
-                    c["threshold"].get<double>(),
+                    c["threshold"].is_number() ? c["threshold"].get<double>() : std::nan(""),
                     c.contains("first_t_s") ? fmt::format("  first at t={:.6f} s", c["first_t_s"].get<double>()).c_str() : "");
     }
     std::printf("  result          %s\n", s["ok"].get<bool>() ? "ok" : "FAILED");

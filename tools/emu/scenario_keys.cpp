@@ -2,6 +2,7 @@
 
 #include "emu/sim/checks.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -9,6 +10,7 @@
 #include <filesystem>
 
 #include "tools/host/filters/filter.hpp"
+#include "tools/host/pipeline.hpp"
 #include <yaml-cpp/yaml.h>
 
 namespace emu::cli {
@@ -128,6 +130,7 @@ const std::vector<std::string>& known_checks() {
     static const std::vector<std::string> names = [] {
         std::vector<std::string> v;
         for (const auto& c : sim::checks()) v.push_back(c.name);
+        v.push_back(sim::kInclinationBeats);
         return v;
     }();
     return names;
@@ -222,8 +225,32 @@ void read_host(const Node& host, Scenario& sc) {
 
 void read_expect(const Node& n, Scenario& sc) {
     only_keys(n, "expect", known_checks());
-    for (const auto& kv : n.map)
+    for (const auto& kv : n.map) {
+        if (kv.first == sim::kInclinationBeats) {
+            sc.spec.inclination_beats = read_baselines(kv.second, std::string("expect.") + sim::kInclinationBeats);
+            continue;
+        }
         sc.spec.expect[kv.first] = read_number(kv.second, "expect." + kv.first, -1e12, 1e12, "a threshold");
+    }
+}
+
+std::vector<std::string> read_baselines(const Node& n, const std::string& key) {
+    const auto& names = host::baseline_filters();
+    if (!n.is_list())
+        fail_at(n.where, fmt::format("key '{}': expected a list of baseline names from {}, e.g. [gyro, madgwick], got {}",
+                                     key, join(names), shown(n)));
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < n.list.size(); ++i) {
+        const Node& item = n.list[i];
+        const std::string at = fmt::format("{}[{}]", key, i);
+        if (!item.is_scalar() || std::find(names.begin(), names.end(), item.scalar) == names.end())
+            fail_at(item.where, fmt::format("key '{}': {} is not a baseline: valid names are {}", at, shown(item),
+                                            join(names)));
+        if (std::find(out.begin(), out.end(), item.scalar) != out.end())
+            fail_at(item.where, fmt::format("key '{}': '{}' is named twice", at, item.scalar));
+        out.push_back(item.scalar);
+    }
+    return out;
 }
 
 }  // namespace emu::cli

@@ -32,6 +32,9 @@ void read_motion(const Node& n, Scenario& sc);
 void read_host(const Node& n, Scenario& sc);
 void read_analysis(const Node& n, Scenario& sc);
 void read_expect(const Node& n, Scenario& sc);
+// A list of names from host::baseline_filters() (expect.inclination_beats); an unknown or
+// repeated name is an error naming the key, its index and the valid names.
+std::vector<std::string> read_baselines(const Node& n, const std::string& key);
 
 // The named checks a scenario's expect: may set (issue #5 evaluates them).
 const std::vector<std::string>& known_checks();

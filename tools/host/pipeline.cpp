@@ -79,6 +79,11 @@ std::uint64_t saturated(const SensorLog& s, bool accel) {
 
 }  // namespace
 
+const std::vector<std::string>& baseline_filters() {
+    static const std::vector<std::string> names = {"gyro", "madgwick"};
+    return names;
+}
+
 Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     Json pc = Json::object();
     std::string used;
@@ -221,8 +226,11 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     const auto est = fuse_segments(o.filter, o.params);
     const bool p_trace = find_filter(o.filter).has_p_trace;
     write_orientation_csv((fs::path(dir) / "orientation.csv").string(), est, p_trace);
-    const auto gyro_only = fuse_segments("gyro", FilterParams{});
-    write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), gyro_only, false);
+    // The baselines, at their defaults, on the same segments: the gyro alone is also a file
+    // (for the plots); every one is scored below as the main filter is.
+    std::vector<std::vector<OrientationSample>> baselines;
+    for (const auto& b : baseline_filters()) baselines.push_back(fuse_segments(b, FilterParams{}));
+    write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), baselines.front(), false);
     pc["filter"] = o.filter;
     out["pc"] = pc;
 
@@ -232,10 +240,14 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
         Json orientation = sc["orientation"];
         orientation["filter"] = o.filter;
         orientation["samples"] = sc["samples"];
-        const Json g = score_json(score_orientation(gyro_only, truth, o.score_from_s));
-        orientation["gyro_only"] = {{"inclination_rmse_deg", g["orientation"]["inclination_rmse_deg"]},
-                                    {"roll_rmse_deg", g["orientation"]["roll"]["rmse_deg"]},
-                                    {"pitch_rmse_deg", g["orientation"]["pitch"]["rmse_deg"]}};
+        Json bj = Json::object();
+        for (std::size_t i = 0; i < baselines.size(); ++i) {
+            const Json b = score_json(score_orientation(baselines[i], truth, o.score_from_s));
+            bj[baseline_filters()[i]] = {{"inclination_rmse_deg", b["orientation"]["inclination_rmse_deg"]},
+                                         {"roll_rmse_deg", b["orientation"]["roll"]["rmse_deg"]},
+                                         {"pitch_rmse_deg", b["orientation"]["pitch"]["rmse_deg"]}};
+        }
+        orientation["baselines"] = bj;
         out["orientation"] = orientation;
     }
 

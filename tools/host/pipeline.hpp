@@ -4,7 +4,9 @@
 // orientation, derive the motion parameters, and score both against truth.csv. It is the same
 // code as `emu decode`, `emu fuse` and `emu score` (tools/host), so a user can repeat any step
 // by hand. Writes imu.csv, ticks.csv, orientation.csv, orientation_gyro.csv (gyro-only, for
-// the plots) and motion.csv into the folder; returns the summary.json sections.
+// the plots) and motion.csv into the folder; returns the summary.json sections. Every run is
+// also fused with the baselines (baseline_filters(), at their defaults) and each is scored as
+// the main filter is (same rows, alignment and score_from_s): orientation.baselines.
 #pragma once
 
 #include <string>
@@ -34,6 +36,11 @@ struct PipelineOptions {
     std::vector<double> restart_first_tick_s;
     double score_from_s = 0;            // score estimates from this truth time on
 };
+
+// The baseline filters every run is scored against, in the order of orientation.baselines:
+// "gyro" (integration alone; its estimate is orientation_gyro.csv) and "madgwick". The names
+// expect.inclination_beats accepts.
+const std::vector<std::string>& baseline_filters();
 
 // Throws DecodeError / CsvError / std::invalid_argument with a message naming the file.
 // Returns {"pc": {...decode, time base, alignment...}, "orientation": {...}, "motion": {...}}.

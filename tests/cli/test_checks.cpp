@@ -12,6 +12,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fmt/format.h>
+
+#include "emu/sim/checks.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -311,4 +315,86 @@ TEST_CASE("checks: an ankle-mounted logger clips the gyro at the firmware's 250 
     // At the waist nothing clips.
     const auto w = run_walk("--set duration_s=12 --set expect.max_saturated_samples=0", 0);
     CHECK(w["checks"]["max_saturated_samples"]["value"] == 0);
+}
+
+TEST_CASE("checks: inclination_beats passes only strictly below each named baseline, and its failure names the baseline and both figures") {
+    // The rule alone, on a summary written here: 0.7 against the gyro's 0.6 and Madgwick's 0.9.
+    const auto summary = nlohmann::ordered_json::parse(R"({"orientation": {"filter": "robust",
+        "inclination_rmse_deg": 0.7, "baselines": {"gyro": {"inclination_rmse_deg": 0.6},
+        "madgwick": {"inclination_rmse_deg": 0.9}}}})");
+    const auto c = emu::sim::evaluate_checks(summary, {}, {"gyro", "madgwick"});
+    const auto& g = c["inclination_beats.gyro"];
+    CHECK_FALSE(g["pass"].get<bool>());
+    CHECK(g["value"].get<double>() == 0.7);
+    CHECK(g["threshold"].get<double>() == 0.6);
+    CHECK(g["why"] == "inclination RMSE of robust = 0.7 deg, not below the gyro baseline's 0.6 deg");
+    CHECK(c["inclination_beats.madgwick"]["pass"].get<bool>());
+    CHECK_FALSE(c["inclination_beats.madgwick"].contains("why"));
+    // Equal is not better.
+    auto tie = summary;
+    tie["orientation"]["baselines"]["gyro"]["inclination_rmse_deg"] = 0.7;
+    CHECK_FALSE(emu::sim::evaluate_checks(tie, {}, {"gyro"})["inclination_beats.gyro"]["pass"].get<bool>());
+    // Only the baselines asked for are checked; nothing measured fails and says so.
+    CHECK_FALSE(emu::sim::evaluate_checks(summary, {}, {"madgwick"}).contains("inclination_beats.gyro"));
+    const auto none = emu::sim::evaluate_checks(nlohmann::ordered_json::object(), {}, {"madgwick"});
+    CHECK_FALSE(none["inclination_beats.madgwick"]["pass"].get<bool>());
+    CHECK(none["inclination_beats.madgwick"]["value"].is_null());
+    CHECK(none["inclination_beats.madgwick"]["why"].get<std::string>().find("not measured") != std::string::npos);
+}
+
+TEST_CASE("checks: every run carries the baselines' inclination, scored as the main filter, and inclination_beats uses it") {
+    // Fused with a baseline itself, the main figure is the baseline's to the bit: same rows,
+    // alignment and score_from_s. And equal does not beat it.
+    for (const std::string b : {"gyro", "madgwick"}) {
+        CAPTURE(b);
+        const auto s = run_walk("--set analysis.filter=" + b + " --set analysis.score_from_s=1 --set 'expect.inclination_beats=[" + b + "]'", 1);
+        const auto& o = s["orientation"];
+        REQUIRE(o["baselines"].contains(b));
+        CHECK(o["baselines"][b]["inclination_rmse_deg"].get<double>() == o["inclination_rmse_deg"].get<double>());
+        CHECK(o["baselines"][b]["roll_rmse_deg"].get<double>() == o["roll"]["rmse_deg"].get<double>());
+        CHECK_FALSE(s["checks"]["inclination_beats." + b]["pass"].get<bool>());
+    }
+    // The accelerometer's tilt of each sample: standing (walk.yaml's first 5 s), steadier than
+    // the integrated gyro; walking, it sees the gait's accelerations and loses to both.
+    const auto still = run_walk("--set analysis.filter=accel --set 'expect.inclination_beats=[gyro]'", 0);
+    const auto& sb = still["orientation"]["baselines"];
+    CHECK(still["checks"]["inclination_beats.gyro"]["pass"].get<bool>());
+    CHECK(still["checks"]["inclination_beats.gyro"]["value"] == still["orientation"]["inclination_rmse_deg"]);
+    CHECK(still["checks"]["inclination_beats.gyro"]["threshold"] == sb["gyro"]["inclination_rmse_deg"]);
+    CHECK(sb["madgwick"]["inclination_rmse_deg"].get<double>() > 0);
+    const auto walking = run_walk("--set duration_s=15 --set analysis.filter=accel --set 'expect.inclination_beats=[gyro, madgwick]'", 1);
+    const auto& o = walking["orientation"];
+    for (const std::string b : {"gyro", "madgwick"}) {
+        CAPTURE(b);
+        const auto& c = walking["checks"]["inclination_beats." + b];
+        CHECK_FALSE(c["pass"].get<bool>());
+        CHECK(o["inclination_rmse_deg"].get<double>() > o["baselines"][b]["inclination_rmse_deg"].get<double>());
+        CHECK(c["why"] == fmt::format("inclination RMSE of accel = {:g} deg, not below the {} baseline's {:g} deg",
+                                      o["inclination_rmse_deg"].get<double>(), b,
+                                      o["baselines"][b]["inclination_rmse_deg"].get<double>()));
+    }
+    // emu check prints the failure with its figures.
+    const auto r = sh("check " + walk + " --set duration_s=15 --set analysis.filter=accel --set 'expect.inclination_beats=[gyro]'");
+    CHECK(r.exit_code == 1);
+    CHECK(r.text.find("inclination_beats.gyro: inclination RMSE of accel = ") != std::string::npos);
+}
+
+TEST_CASE("checks: an unknown baseline in inclination_beats is an error naming the key, the file and line, and the valid names") {
+    const fs::path dir = fs::temp_directory_path() / ("emu-checks-beats-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const fs::path bad = dir / "bad.yaml";
+    std::ofstream(bad) << "include: " << walk << "\nexpect:\n  inclination_beats: [gyro, kalman]\n";
+    const auto r = sh("run " + bad.string() + " -q --out " + (dir / "out").string());
+    CHECK(r.exit_code == 2);
+    CHECK(r.text.find(bad.string() + ":3:") != std::string::npos);
+    CHECK(r.text.find("key 'expect.inclination_beats[1]': 'kalman' is not a baseline: valid names are gyro, madgwick") !=
+          std::string::npos);
+    CHECK_FALSE(fs::exists(dir / "out"));
+    // Not a list: the same key, and what is expected.
+    std::ofstream(bad) << "include: " << walk << "\nexpect:\n  inclination_beats: gyro\n";
+    const auto s = sh("run " + bad.string() + " -q --out " + (dir / "out").string());
+    CHECK(s.exit_code == 2);
+    CHECK(s.text.find("key 'expect.inclination_beats': expected a list of baseline names from gyro, madgwick") !=
+          std::string::npos);
+    fs::remove_all(dir);
 }

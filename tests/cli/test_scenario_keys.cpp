@@ -195,6 +195,9 @@ TEST_CASE("keys: no scenario key is accepted and ignored (every key of docs/scen
         {"--set analysis.score_from_s=0.6", "", "summary.json#/orientation/roll/rmse_deg"},
         // expect: every check, given a threshold, is evaluated into summary.json
         {"--set expect.max_isr_us=1", "", "summary.json#/checks/max_isr_us"},
+        {"--set 'expect.inclination_beats=[madgwick]'", "", "summary.json#/checks/inclination_beats.madgwick"},
+        {"--set 'expect.inclination_beats=[gyro, kalman]'", "",
+         "error:key 'expect.inclination_beats[1]': 'kalman' is not a baseline: valid names are gyro, madgwick"},
     };
     // An earlier image for device.flash.image, and a calibration with other numbers for analysis.calibration.
     {

@@ -33,4 +33,4 @@ expect:
   findings_errors: 0
   max_inclination_rmse_deg: 2    # measured 1.21 deg (gekf, calibrated; gyro-only 0.62 over this minute)
   max_pc_lost_ticks: 0           # the PC side decodes every tick
-  inclination_beats: [gyro, madgwick]
+  inclination_beats: [gyro, madgwick]  # measured gekf 1.22 deg, gyro 0.62, madgwick 0.86 (gekf loses to gyro and madgwick: issue #11)

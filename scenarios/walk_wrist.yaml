@@ -32,4 +32,4 @@ expect:
   brown_outs: 0
   findings_errors: 0
   max_pc_lost_ticks: 0           # the PC side decodes every tick
-  inclination_beats: [gyro, madgwick]
+  inclination_beats: [gyro, madgwick]  # measured gekf 8.56 deg, gyro 0.58, madgwick 2.11 (gekf loses to gyro and madgwick: issue #11)

@@ -30,8 +30,6 @@ const std::vector<CheckInfo>& checks();
 // host::baseline_filters()). It reports one entry per baseline, "inclination_beats.NAME", with
 // the fused figure as value and the baseline's as threshold.
 inline constexpr const char* kInclinationBeats = "inclination_beats";
-inline constexpr const char* kInclinationBeatsMeaning =
-    "the fused inclination RMSE is strictly below each named baseline's (gyro alone, Madgwick at its defaults)";
 
 // Evaluates `expect` (and the checks that are on by default) and `inclination_beats` (baseline
 // names, checked by the caller) against a summary (which must have the sections the checks

@@ -80,7 +80,7 @@ std::uint64_t saturated(const SensorLog& s, bool accel) {
 }  // namespace
 
 const std::vector<std::string>& baseline_filters() {
-    static const std::vector<std::string> names = {"gyro", "madgwick"};
+    static const std::vector<std::string> names = {"gyro", "madgwick"};  // gyro first: orientation_gyro.csv
     return names;
 }
 
@@ -230,7 +230,7 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     // (for the plots); every one is scored below as the main filter is.
     std::vector<std::vector<OrientationSample>> baselines;
     for (const auto& b : baseline_filters()) baselines.push_back(fuse_segments(b, FilterParams{}));
-    write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), baselines.front(), false);
+    write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), baselines.front(), false);  // "gyro"
     pc["filter"] = o.filter;
     out["pc"] = pc;
 

@@ -21,4 +21,4 @@ expect:
   brown_outs: 0
   findings_errors: 0
   max_inclination_rmse_deg: 1    # measured 0.22 deg over 8 h
-  inclination_beats: [gyro, madgwick]
+  inclination_beats: [gyro, madgwick]  # measured gekf 0.223 deg, gyro 19.0, madgwick 0.198 over the 1 h 37 min the flash holds (gekf loses to madgwick: issue #11)

@@ -115,6 +115,11 @@ std::uint64_t rows_clipped(const ImuSeries& imu, SensorKind kind) {
 
 }  // namespace
 
+const std::vector<std::string>& baseline_filters() {
+    static const std::vector<std::string> names = {"gyro", "madgwick"};  // gyro first: orientation_gyro.csv
+    return names;
+}
+
 Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     Json pc = Json::object();
     std::string used;
@@ -243,8 +248,11 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     const auto est = fuse_segments(shifted, o.filter, o.params, o.mount);
     const bool p_trace = find_filter(o.filter).has_p_trace;
     write_orientation_csv((fs::path(dir) / "orientation.csv").string(), est, p_trace);
-    const auto gyro_only = fuse_segments(shifted, "gyro", FilterParams{}, o.mount);
-    write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), gyro_only, false);
+    // The baselines, at their defaults, on the same segments: the gyro alone is also a file
+    // (for the plots); every one is scored below as the main filter is.
+    std::vector<std::vector<OrientationSample>> baselines;
+    for (const auto& b : baseline_filters()) baselines.push_back(fuse_segments(shifted, b, FilterParams{}, o.mount));
+    write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), baselines.front(), false);  // "gyro"
     pc["filter"] = o.filter;
     out["pc"] = pc;
 
@@ -254,10 +262,14 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
         Json orientation = sc["orientation"];
         orientation["filter"] = o.filter;
         orientation["samples"] = sc["samples"];
-        const Json g = score_json(score_orientation(gyro_only, truth, o.score_from_s));
-        orientation["gyro_only"] = {{"inclination_rmse_deg", g["orientation"]["inclination_rmse_deg"]},
-                                    {"roll_rmse_deg", g["orientation"]["roll"]["rmse_deg"]},
-                                    {"pitch_rmse_deg", g["orientation"]["pitch"]["rmse_deg"]}};
+        Json bj = Json::object();
+        for (std::size_t i = 0; i < baselines.size(); ++i) {
+            const Json b = score_json(score_orientation(baselines[i], truth, o.score_from_s));
+            bj[baseline_filters()[i]] = {{"inclination_rmse_deg", b["orientation"]["inclination_rmse_deg"]},
+                                         {"roll_rmse_deg", b["orientation"]["roll"]["rmse_deg"]},
+                                         {"pitch_rmse_deg", b["orientation"]["pitch"]["rmse_deg"]}};
+        }
+        orientation["baselines"] = bj;
         out["orientation"] = orientation;
     }
 

@@ -85,10 +85,16 @@ std::vector<ImuSeries> place_segments(const std::vector<ImuSeries>& parts, const
 
 std::vector<OrientationSample> fuse_segments(const std::vector<ImuSeries>& segments, const std::string& filter,
                                              const FilterParams& params, const Mount& mount) {
+    // The segments were put on the truth's clock by matching the decoded gyro with the true rate
+    // (align.hpp), which takes the gyro's DLPF delay out of the time base: a filter that would
+    // compensate a gyro delay (robust's gyro_delay_s) is told 0 unless the scenario says otherwise.
+    FilterParams p = params;
+    for (const auto& spec : find_filter(filter).params)
+        if (spec.name == "gyro_delay_s" && !p.values.count(spec.name)) p.values[spec.name] = 0.0;
     std::vector<OrientationSample> all;
     for (const auto& part : segments) {
         if (part.samples.size() < 2) continue;
-        const auto e = fuse(part, filter, params, mount);
+        const auto e = fuse(part, filter, p, mount);
         all.insert(all.end(), e.begin(), e.end());
     }
     return all;

@@ -56,7 +56,8 @@ std::vector<ImuSeries> split_segments(const ImuSeries& imu, const DecodedLog& lo
 std::vector<ImuSeries> place_segments(const std::vector<ImuSeries>& parts, const std::vector<double>& offsets_s);
 // Each segment fused on its own (across a restart nothing is known of the motion, so a filter
 // starts again from the accelerometer's tilt), the estimates one after the other; a segment
-// of fewer than two rows gives none.
+// of fewer than two rows gives none. The alignment on the gyro has taken the gyro's delay out of
+// the time base, so a filter's gyro_delay_s is 0 here unless `params` sets it.
 std::vector<OrientationSample> fuse_segments(const std::vector<ImuSeries>& segments, const std::string& filter,
                                              const FilterParams& params, const Mount& mount);
 // The baseline filters every run is scored against, in the order of orientation.baselines:

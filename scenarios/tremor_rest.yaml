@@ -21,4 +21,4 @@ expect:
   brown_outs: 0
   findings_errors: 0
   max_inclination_rmse_deg: 0.5  # measured 0.07 deg
-  inclination_beats: [gyro, madgwick]  # measured gekf 0.07 deg, gyro 0.14, madgwick 0.11
+  inclination_beats: [gyro, madgwick]  # measured robust 0.0548 deg, gyro 0.143, madgwick 0.113 (2026-12-17)

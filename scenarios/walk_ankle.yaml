@@ -32,4 +32,5 @@ expect:
   brown_outs: 0
   findings_errors: 0
   max_pc_lost_ticks: 0           # the PC side decodes every tick
-  inclination_beats: [gyro, madgwick]  # measured gekf 111 deg, gyro 95.7, madgwick 97.2 (gekf loses to gyro and madgwick: issue #11)
+  max_inclination_rmse_deg: 4    # the gyro clips every stride at the ankle (±250 °/s)
+  inclination_beats: [gyro, madgwick]  # measured robust 2.25 deg, gyro 95.7, madgwick 97.2 (2026-12-17)

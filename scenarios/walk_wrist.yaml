@@ -32,4 +32,5 @@ expect:
   brown_outs: 0
   findings_errors: 0
   max_pc_lost_ticks: 0           # the PC side decodes every tick
-  inclination_beats: [gyro, madgwick]  # measured gekf 8.56 deg, gyro 0.58, madgwick 2.11 (gekf loses to gyro and madgwick: issue #11)
+  max_inclination_rmse_deg: 0.5
+  inclination_beats: [gyro, madgwick]  # measured robust 0.251 deg, gyro 0.582, madgwick 2.11 (2026-12-17)

@@ -312,8 +312,10 @@ TEST_CASE("checks: an ankle-mounted logger clips the gyro at the firmware's 250 
     const auto& c = s["checks"]["max_saturated_samples"];
     CHECK_FALSE(c["pass"].get<bool>());
     CHECK(s["pc"]["saturated"]["gyro"].get<double>() > 10);
-    // At the waist nothing clips.
-    const auto w = run_walk("--set duration_s=12 --set expect.max_saturated_samples=0", 0);
+    // At the waist nothing clips. (Twelve seconds end a few strides into the walk, where the
+    // averaged accelerometer still carries the start's change of velocity and the gyro alone is
+    // better: walk.yaml's inclination_beats holds for the whole minute, docs/filters.md.)
+    const auto w = run_walk("--set duration_s=12 --set expect.max_saturated_samples=0 --set 'expect.inclination_beats=[]'", 0);
     CHECK(w["checks"]["max_saturated_samples"]["value"] == 0);
 }
 

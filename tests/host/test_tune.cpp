@@ -222,7 +222,7 @@ TEST_CASE("tune (emu): an emu run folder is a fold, its reference the run's own 
     const auto j = nlohmann::json::parse(read_text(dir + "/t.json"));
     REQUIRE(j["folds"].size() == 2);
     CHECK(j["folds"][1]["kind"] == "run");
-    CHECK(j["folds"][1]["reference_deg"]["run"] == s["orientation"]["gyro_only"]["inclination_rmse_deg"]);
+    CHECK(j["folds"][1]["reference_deg"]["run"] == s["orientation"]["baselines"]["gyro"]["inclination_rmse_deg"]);
     // At the defaults the run fold gives the run's own figure (emu run fused it with madgwick's defaults).
     CHECK(j["at_defaults"]["inclination_rmse_deg"][dir + "/walk"]["run"] == s["orientation"]["inclination_rmse_deg"]);
     // Another mount than the run's: the gyro alone no longer gives the run's figure, and tune says so.

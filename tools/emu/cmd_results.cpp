@@ -19,6 +19,7 @@
 
 #include "host_commands.hpp"
 #include "tools/host/broad.hpp"
+#include "tools/host/broad_reference.hpp"
 #include "tools/host/calibration.hpp"
 #include "tools/host/filters/filter.hpp"
 #include "tools/host/imu_series.hpp"
@@ -131,8 +132,7 @@ HostCommand add_results_command(CLI::App& app) {
             }
             // Every input is checked before the minute of runs: a report with a hole is no report.
             const fs::path broad = root / "data" / "broad";
-            const char* trials[] = {"10_undisturbed_slow_translation_A", "12_undisturbed_slow_translation_C"};
-            for (const char* name : trials) {
+            for (const auto& name : host::broad_trials()) {
                 const std::string file = host::broad_trial_file(broad.string(), name);
                 if (!fs::exists(file)) {
                     std::fprintf(stderr, "emu results: %s is missing: it is part of the repository (git checkout -- "
@@ -244,24 +244,43 @@ HostCommand add_results_command(CLI::App& app) {
 
             // 3. BROAD.
             md += "## 3. Real data: the BROAD trials\n\n";
-            md += "Two trials of the BROAD benchmark (Laidig et al., Data 6(7) 2021, CC BY 4.0; data/broad/README.md) with "
-                  "optical ground truth. Inclination RMSE in degrees over the rows the dataset counts (moving = 1, no "
-                  "occlusion), each filter at its defaults (the same as in the emulator runs), at the recording's "
-                  "285.714 Hz and resampled to 100 Hz and quantised like the device's sensors (1/4096 g, 1/131 °/s, "
-                  "±2 g, ±250 °/s).\n\n";
-            md += "| filter | trial 10, 285.7 Hz | trial 10, 100 Hz device | trial 12, 285.7 Hz | trial 12, 100 Hz device |\n";
-            md += "|---|---|---|---|---|\n";
+            md += "The eight development trials of the BROAD benchmark (Laidig et al., Data 6(7) 2021, CC BY 4.0; "
+                  "data/broad/README.md) with optical ground truth. Inclination RMSE in degrees over the rows the "
+                  "dataset counts (moving = 1, no occlusion), each filter at its defaults (the same as in the emulator "
+                  "runs; **bold** the default, " + std::string(host::kDefaultFilter) + "), first at the recording's "
+                  "285.714 Hz, then resampled to 100 Hz, clipped and quantised like the device's sensors (1/4096 g, "
+                  "1/131 °/s, ±2 g, ±250 °/s). The last row is the reference of data/broad/README.md: the VQF filter "
+                  "(Laidig & Seel 2023, 6D, defaults). The targets of issue #11: the default at or below the "
+                  "reference on every trial in both conditions, and at most 10° on the fast rotations (07, 09) as "
+                  "the device records them.\n\n";
             std::vector<host::BroadTrial> t;
-            for (const char* name : trials) {
-                std::fprintf(stderr, "emu results: BROAD %s\n", name);
+            for (const auto& name : host::broad_trials()) {
+                std::fprintf(stderr, "emu results: BROAD %s\n", name.c_str());
                 t.push_back(host::read_broad(host::broad_trial_file(broad.string(), name)));
             }
-            for (const auto& fi : host::filter_registry()) {
-                md += "| " + fi.name;
-                for (const auto& trial : t)
-                    for (bool device : {false, true})
-                        md += " | " + f(host::run_broad(trial, fi.name, host::FilterParams{}, device).score.inclination_rmse_deg, 3);
-                md += " |\n";
+            for (bool device : {false, true}) {
+                md += device ? "As the device records them (100 Hz, clipped, quantised):\n\n" : "As recorded (285.7 Hz):\n\n";
+                md += "| filter";
+                for (const auto& name : host::broad_trials()) md += " | " + name.substr(0, 2);
+                md += " |\n|---";
+                for (std::size_t i = 0; i < t.size(); ++i) md += "|---";
+                md += "|\n";
+                for (const auto& fi : host::filter_registry()) {
+                    const bool def = fi.name == host::kDefaultFilter;
+                    md += "| " + (def ? "**" + fi.name + "**" : fi.name);
+                    for (const auto& trial : t) {
+                        const std::string v =
+                            f(host::run_broad(trial, fi.name, host::FilterParams{}, device).score.inclination_rmse_deg, 3);
+                        md += " | " + (def ? "**" + v + "**" : v);
+                    }
+                    md += " |\n";
+                }
+                md += "| VQF (reference)";
+                for (const auto& name : host::broad_trials()) {
+                    const auto r = host::broad_reference(name);
+                    md += " | " + (r ? f(device ? r->device_deg : r->recorded_deg, 3) : std::string("—"));
+                }
+                md += " |\n\n";
             }
             md += "\n";
             std::ofstream o(out);

@@ -125,9 +125,9 @@ TuneFold run_fold(const std::string& dir, const Mount& mount, double score_from_
                                                 summary_path.string(), tb_name));
     const std::string cal_path = key(s, dir, "pc.calibration").get<std::string>();
     const Json& segs = key(s, dir, "pc.segments");
-    const Json& gyro_json = key(s, dir, "orientation.gyro_only.inclination_rmse_deg");
+    const Json& gyro_json = key(s, dir, "orientation.baselines.gyro.inclination_rmse_deg");
     if (!gyro_json.is_number())
-        throw std::invalid_argument(fmt::format("{}: orientation.gyro_only.inclination_rmse_deg is not a number: the "
+        throw std::invalid_argument(fmt::format("{}: orientation.baselines.gyro.inclination_rmse_deg is not a number: the "
                                                 "gyro alone gave no figure, so the run has no reference for the loss",
                                                 summary_path.string()));
     if (!cal_path.empty() && !fs::exists(cal_path))
@@ -158,7 +158,7 @@ TuneFold run_fold(const std::string& dir, const Mount& mount, double score_from_
     const double gyro = p->score("gyro", FilterParams{}), expected = gyro_json.get<double>();
     if (!(std::abs(gyro - expected) <= 1e-9 * std::max(1.0, std::abs(expected))))
         throw std::invalid_argument(fmt::format(
-            "{}: the gyro alone gives {:.6f}° here but {:.6f}° in the run (orientation.gyro_only): the run was made "
+            "{}: the gyro alone gives {:.6f}° here but {:.6f}° in the run (orientation.baselines.gyro): the run was made "
             "with another mount or analysis.score_from_s than --mount {:g},{:g},{:g} --score-from-s {:g}, or its files "
             "changed since", dir, gyro, expected, mount.roll_deg, mount.pitch_deg, mount.yaw_deg, score_from_s));
 

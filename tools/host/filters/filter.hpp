@@ -77,6 +77,7 @@ struct FilterInfo {
     // A smoother: fuse() also runs the filter made by make_backward over the samples in reverse
     // (gyro negated) and combines the two estimates' gravity directions, each weighted by
     // 1/(p_trace + smooth_floor); heading from the forward pass. Offline only, as emu fuse is.
+    // make_backward may return null: the parameters asked for the forward pass alone.
     std::function<std::unique_ptr<Filter>(const ParamValues&)> make_backward;
     double smooth_floor = 0;
 };

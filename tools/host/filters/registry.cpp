@@ -69,6 +69,7 @@ namespace {
 void smooth_backward(const FilterInfo& info, const ParamValues& pv, const std::vector<ImuSample>& samples,
                      const Eigen::Matrix3d& b_from_s, double rate_hz, std::vector<OrientationSample>& out) {
     std::unique_ptr<Filter> f = info.make_backward(pv);
+    if (!f) return;  // the filter's parameters asked for the forward pass alone
     f->set_sensor_axes(b_from_s);
     const auto gravity_like = [](const ImuSample& s) { return s.accel_g.norm() > 0.5 && s.accel_g.norm() < 1.5; };
     const std::size_t n = samples.size();

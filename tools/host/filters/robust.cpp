@@ -72,6 +72,8 @@ public:
           rest_s_(p("rest_s")),
           bias_tau_(p("bias_tau_s")),
           gyro_delay_s_(p("gyro_delay_s")),
+          p0_(std::pow(p("p0_deg") * quat::kRadPerDeg, 2)),
+          bias_motion_tau_(p("bias_motion_tau_s")),
 
           bias_max_(p("bias_max_dps") * quat::kRadPerDeg) {}
 
@@ -81,12 +83,13 @@ public:
         x_.q_g = quat::tilt_from_down(-a);  // I = NED at the start
         x_.q_a = Eigen::Quaterniond::Identity();
         x_.acc1 = x_.acc2 = x_.q_g * a;
-        x_.p = 0.0;
+        x_.p = p0_;  // the start is one sample's tilt: as uncertain as that (p0_deg)
         w_prev_ = w;
         b_.setZero();
         lp_w_ = w;
         lp_a_ = a;
         rest_for_s_ = 0;
+        rested_ = false;
         const Eigen::Vector3d v = b_from_s_.transpose() * w;
         for (int j = 0; j < 3; ++j) {
             spell_[j] = Spell{};
@@ -119,17 +122,21 @@ public:
             before_ = x_;
             t_buf_ = 0;
             inputs_.clear();
+            p_live_.clear();
             bridges_.clear();
+            abrupt_ = false;
         }
         int clipped_axes = 0;
         follow_spells(w_m, gclip, t_buf_ + dt, dt);  // also keeps each axis's last two rates
         if (buffering_) {
             for (int j = 0; j < 3; ++j) clipped_axes += (gclip >> j) & 1;
             inputs_.push_back(in);
+            p_live_.push_back(clipped_axes * std::pow(s_clip_ * dt, 2));
             t_buf_ += dt;
         }
         advance(x_, in, Eigen::Vector3d::Zero(), clipped_axes * std::pow(s_clip_ * dt, 2));
         if (buffering_ && (!any_spell() || t_buf_ > kMaxReplay_s)) replay();
+        if (!buffering_ && rest_for_s_ < rest_s_) update_motion_bias(dt);
         update_rest_bias(a, w_m, dt);
     }
 
@@ -141,6 +148,7 @@ private:
         Eigen::Quaterniond q_g = Eigen::Quaterniond::Identity(), q_a = Eigen::Quaterniond::Identity();
         Eigen::Vector3d acc1 = Eigen::Vector3d::Zero(), acc2 = Eigen::Vector3d::Zero();  // the two stages, in I
         double p = 0;  // excess variance of acc2's direction over the steady average, rad²
+        Eigen::Vector3d corr = Eigen::Vector3d::Zero();  // the step's tilt correction, NED rotation vector, rad
     };
     struct Input {
         Eigen::Vector3d w;  // the step's rate, bias removed, body, rad/s
@@ -166,8 +174,12 @@ private:
             x.acc2 += k * (x.acc1 - x.acc2);
         }
         const Eigen::Vector3d n = (x.q_a * x.acc2).normalized();
-        if (1.0 - n.z() > 1e-12)  // the shortest rotation from n to (0, 0, −1)
-            x.q_a = quat::mul(Eigen::Quaterniond(1.0 - n.z(), -n.y(), n.x(), 0.0).normalized(), x.q_a).normalized();
+        x.corr.setZero();
+        if (1.0 - n.z() > 1e-12) {  // the shortest rotation from n to (0, 0, −1)
+            const Eigen::Quaterniond c = Eigen::Quaterniond(1.0 - n.z(), -n.y(), n.x(), 0.0).normalized();
+            x.q_a = quat::mul(c, x.q_a).normalized();
+            x.corr = 2.0 * c.vec();
+        }
     }
 
     std::uint8_t clip_bits(const Eigen::Vector3d& v_b, double range) const {
@@ -190,6 +202,7 @@ private:
         enum { outside, inside, leaving } state = outside;
         double full = 0, sign = 1, slope_in = 0, t_in = 0, first_after = 0, t_first_after = 0;
         double prev1 = 0, prev2 = 0;  // |rate| of the last two samples on this axis, rad/s
+        bool abrupt = false;          // entered by a jump its slope does not explain
     };
     struct Bridge {
         int axis;
@@ -221,6 +234,7 @@ private:
                 sp.full = m;
                 sp.sign = v(j) >= 0 ? 1.0 : -1.0;
                 sp.slope_in = std::max(0.0, (sp.prev1 - sp.prev2) / dt);
+                sp.abrupt = abrupt_jump(m - sp.prev1, sp.slope_in, dt);
                 sp.t_in = t_now - dt + (sp.slope_in > 0 ? std::min(dt, (m - sp.prev1) / sp.slope_in) : 0.5 * dt);
             } else if (!clipped && sp.state == Spell::inside) {
                 sp.state = Spell::leaving;
@@ -242,7 +256,16 @@ private:
         // At most clip_rate_max_dps beyond full scale at the parabola's top (s̄·t/4).
         const double slope = std::min(0.5 * (sp.slope_in + slope_out), t > 0 ? 4 * e_max_ / t : 0.0);
         bridges_.push_back({j, sp.sign, sp.t_in, t, slope});
+        abrupt_ = abrupt_ || sp.abrupt || abrupt_jump(sp.full - sp.first_after, slope_out, dt);
         sp.state = Spell::outside;
+    }
+
+    // A smooth rate crosses full scale within a step of its last sample, so the jump to full
+    // scale is at most one step of its slope; a jump of more than twice that (and more than
+    // 20 °/s) is not a turn the gyro followed but a glitch or a knock, and its bridge is no
+    // better than the clipped rate's uncertainty.
+    static bool abrupt_jump(double jump, double slope, double dt) {
+        return jump > 2.0 * std::max(slope * dt, 20.0 * quat::kRadPerDeg);
     }
 
     // The spells are over: filter them again from the state before them, with the bridged
@@ -251,9 +274,11 @@ private:
     void replay() {
         State x = before_;
         double t = 0;
-        for (const Input& in : inputs_) {
+        for (std::size_t k = 0; k < inputs_.size(); ++k) {
+            const Input& in = inputs_[k];
             Eigen::Vector3d extra = Eigen::Vector3d::Zero();
-            double p_add = 0;
+            // A spell entered or left abruptly keeps the clipped rate's uncertainty (abrupt_jump).
+            double p_add = abrupt_ ? p_live_[k] : 0.0;
             for (const Bridge& b : bridges_) {
                 const double rot = b.rotation(t, t + in.dt);
                 extra += b.sign * rot * b_from_s_.col(b.axis);
@@ -271,8 +296,27 @@ private:
             before_ = x_;
             t_buf_ = 0;
             inputs_.clear();
+            p_live_.clear();
             bridges_.clear();
+            abrupt_ = false;
         }
+    }
+
+    // In motion: a gyro bias error δb turns I, so the average's direction in I turns and the tilt
+    // correction undoes it at −R_nb·δb (its horizontal part: a bias about the vertical moves no
+    // tilt). The correction rate seen in the body therefore feeds the bias, slowly (an integral
+    // term with time constant bias_motion_tau_s: Mahony, Hamel & Pflimlin 2008; VQF's motion bias
+    // estimation does the same with a Kalman gain). Not while a clipped spell is buffered, nor at
+    // rest, where the rest estimate is better.
+    void update_motion_bias(double dt) {
+        if (!(bias_motion_tau_ > 0)) return;
+        const Eigen::Vector3d corr_b = quat::mul(x_.q_a, x_.q_g).conjugate() * x_.corr;  // rad this step, body
+        // Until the sensor has rested once the bias is unknown: the integral is three times faster.
+        const double tau = rested_ ? bias_motion_tau_ : bias_motion_tau_ / 3.0;
+        // The correction is as noisy as the accelerometer's apparent tilt: weighted by r0 / r.
+        const double w = r_ / (r_ + kf_ * kf_ * f_ms_);
+        b_ -= w * (dt / tau) * corr_b / dt;
+        for (int i = 0; i < 3; ++i) b_(i) = std::clamp(b_(i), -bias_max_, bias_max_);
     }
 
     // Rest: rate and specific force stay within thresholds of their 0.5 s means for rest_s; the
@@ -283,6 +327,7 @@ private:
         lp_a_ += k * (a - lp_a_);
         const bool still = (w_m - lp_w_).norm() < rest_w_ && (a - lp_a_).norm() < rest_a_ && lp_w_.norm() < 3 * rest_w_;
         rest_for_s_ = still ? rest_for_s_ + dt : 0.0;
+        if (rest_for_s_ >= rest_s_ + bias_tau_) rested_ = true;
         if (rest_for_s_ >= rest_s_) {
             b_ += std::min(1.0, dt / bias_tau_) * (lp_w_ - b_);
             for (int i = 0; i < 3; ++i) b_(i) = std::clamp(b_(i), -bias_max_, bias_max_);
@@ -292,17 +337,20 @@ private:
     static constexpr double kMaxReplay_s = 2.0;  // a spell longer than this is replayed in parts
 
     const double tau_s_, r_, kf_, s_clip_, bridge_sigma_, e_max_, gyro_range_, f_window_s_, rest_w_, rest_a_,
-        rest_s_, bias_tau_, gyro_delay_s_, bias_max_;
+        rest_s_, bias_tau_, gyro_delay_s_, p0_, bias_motion_tau_, bias_max_;
     Eigen::Matrix3d b_from_s_ = Eigen::Matrix3d::Identity();
     State x_, before_;
     Eigen::Vector3d w_prev_ = Eigen::Vector3d::Zero();
     Eigen::Vector3d b_ = Eigen::Vector3d::Zero(), lp_w_ = Eigen::Vector3d::Zero(), lp_a_ = Eigen::Vector3d::Zero();
     double rest_for_s_ = 0;
+    bool rested_ = false;  // the rest estimate has had bias_tau_s to settle
     double f_ms_ = 0;
     Spell spell_[3];
     bool buffering_ = false;
     double t_buf_ = 0;
     std::vector<Input> inputs_;
+    bool abrupt_ = false;
+    std::vector<double> p_live_;  // the clipped rate's uncertainty of each buffered step
     std::vector<Bridge> bridges_;
 };
 
@@ -325,13 +373,17 @@ FilterInfo robust_info() {
         {"rest_accel_g", 0.05, "rest: specific force within this of its 0.5 s mean, g (VQF: 0.5 m/s²)"},
         {"rest_s", 1.5, "rest: that long, s (VQF: 1.5)"},
         {"bias_tau_s", 3.0, "at rest the bias follows the mean rate with this time constant, s"},
+        {"smooth", 1.0, "1: also run backward over the recording and combine (offline); 0: the forward pass alone, as on a device"},
+        {"p0_deg", 1.0, "uncertainty of the start attitude (the first sample's tilt), deg"},
         {"gyro_delay_s", 0.004, "the gyro's samples lag the accelerometer's by this much (its filter's group delay), s"},
+        {"bias_motion_tau_s", 30.0, "in motion the bias takes up the tilt correction's rate with this time constant, s (0: off)"},
         {"bias_max_dps", 10.0, "bias estimates are clamped to ±this, deg/s"},
     };
     i.has_p_trace = true;
     i.make = [](const ParamValues& p) { return std::make_unique<Robust>(p); };
     // The backward pass runs time in reverse: the gyro's lag becomes a lead.
-    i.make_backward = [](const ParamValues& p) {
+    i.make_backward = [](const ParamValues& p) -> std::unique_ptr<Filter> {
+        if (p("smooth") == 0) return nullptr;
         ParamValues b = p;
         b.all["gyro_delay_s"] = -p("gyro_delay_s");
         return std::make_unique<Robust>(b);

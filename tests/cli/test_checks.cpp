@@ -38,7 +38,11 @@ const std::string walk = std::string(EMU_SOURCE_DIR) + "/scenarios/walk.yaml";
 nlohmann::json run_walk(const std::string& extra, int want_exit) {
     const fs::path out = fs::temp_directory_path() / ("emu-checks-out-" + std::to_string(::getpid()));
     fs::remove_all(out);
-    const auto r = sh("run " + walk + " -q --set duration_s=3 " + extra + " --out " + out.string());
+    // Three seconds of standing: walk.yaml's inclination_beats is a claim about its whole minute
+    // (its own run is checked by "every shipped scenario passes its expectations"), so it is off
+    // here, where each test is about another check.
+    const auto r = sh("run " + walk + " -q --set duration_s=3 --set 'expect.inclination_beats=[]' " + extra +
+                      " --out " + out.string());
     CAPTURE(r.text);
     CHECK(r.exit_code == want_exit);
     nlohmann::json s;
@@ -315,7 +319,7 @@ TEST_CASE("checks: an ankle-mounted logger clips the gyro at the firmware's 250 
     // At the waist nothing clips. (Twelve seconds end a few strides into the walk, where the
     // averaged accelerometer still carries the start's change of velocity and the gyro alone is
     // better: walk.yaml's inclination_beats holds for the whole minute, docs/filters.md.)
-    const auto w = run_walk("--set duration_s=12 --set expect.max_saturated_samples=0 --set 'expect.inclination_beats=[]'", 0);
+    const auto w = run_walk("--set duration_s=12 --set expect.max_saturated_samples=0", 0);
     CHECK(w["checks"]["max_saturated_samples"]["value"] == 0);
 }
 

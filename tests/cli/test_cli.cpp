@@ -293,7 +293,7 @@ TEST_CASE("cli: walk.yaml's PC side decodes every tick, finds the clock offset a
     CHECK(std::abs(s["pc"]["time_offset_s"].get<double>()) < 0.01);
     REQUIRE(s["pc"]["gaps"].size() == 1);
     CHECK(s["pc"]["gaps"][0]["length_s"].get<double>() == doctest::Approx(0.1).epsilon(0.05));
-    CHECK(s["orientation"]["filter"] == "gekf");
+    CHECK(s["orientation"]["filter"] == "robust");
     CHECK(s["orientation"]["inclination_rmse_deg"].get<double>() < 2.0);
     CHECK(s["orientation"]["inclination_rmse_deg"].get<double>() > 0.0);
     CHECK(s["motion"]["velocity_rmse_mps"].is_number());
@@ -332,7 +332,7 @@ TEST_CASE("cli: emu results without data/broad fails before any run and writes n
                            " --calibration-out " + (root / "cal.json").string());
     CAPTURE(r.output);
     CHECK(r.exit_code == 2);
-    CHECK(r.output.find("data/broad/10_undisturbed_slow_translation_A.cols.gz is missing") != std::string::npos);
+    CHECK(r.output.find("data/broad/03_undisturbed_slow_rotation_C.cols.gz is missing") != std::string::npos);
     CHECK(r.output.find("git checkout -- data/broad") != std::string::npos);
     CHECK(r.output.find("running") == std::string::npos);  // failed before the minute of runs
     CHECK_FALSE(fs::exists(root / "results.md"));

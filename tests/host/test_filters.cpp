@@ -22,7 +22,7 @@ using namespace emu::host;
 
 namespace {
 
-const std::string kAll[] = {"seed_ekf", "gekf", "gyro", "accel", "complementary", "madgwick", "mahony"};
+const std::string kAll[] = {"seed_ekf", "gekf", "robust", "gyro", "accel", "complementary", "madgwick", "mahony"};
 
 ImuSeries constant(const Eigen::Vector3d& accel_s_g, double duration_s) {
     ImuSeries s;
@@ -82,7 +82,7 @@ TEST_CASE("filters: 0.5 Hz 30° roll sine with noise — every filter within its
     n.seed = 6;
     const auto d = synth::make(m, n, 60.0);
     // Measured (docs/filters.md) inclination RMSE, deg; bounds ~1.5× plus a floor.
-    const std::map<std::string, double> bound = {{"seed_ekf", 0.2}, {"gekf", 0.15},         {"gyro", 12.0},
+    const std::map<std::string, double> bound = {{"seed_ekf", 0.2}, {"gekf", 0.15}, {"robust", 0.45}, {"gyro", 12.0},
                                                  {"accel", 0.4},    {"complementary", 0.35}, {"madgwick", 1.0},
                                                  {"mahony", 0.35}};
     std::map<std::string, double> rmse;
@@ -103,7 +103,7 @@ TEST_CASE("filters: 0.5 Hz 30° roll sine with noise — every filter within its
         if (f != "gekf") CHECK(rmse["gekf"] < rmse[f]);
 }
 
-TEST_CASE("filters: roll, pitch and yaw with translational acceleration — gekf rejects it") {
+TEST_CASE("filters: roll, pitch and yaw with translational acceleration — the default rejects it best") {
     synth::Motion m;
     m.roll = {10, 25, 0.5, 0};
     m.pitch = {-5, 20, 0.3, 1.0};
@@ -123,8 +123,12 @@ TEST_CASE("filters: roll, pitch and yaw with translational acceleration — gekf
     }
     CHECK(rmse["accel"] > 5.0);
     CHECK(rmse["gekf"] < 1.0);
-    for (const std::string& f : kAll)
-        if (f != "gekf") CHECK(rmse["gekf"] < rmse[f]);
+    // The default (robust, averaging the accelerometer in the gyro's frame) rejects the sway best;
+    // gekf beats every other.
+    for (const std::string& f : kAll) {
+        if (f != kDefaultFilter) CHECK(rmse[kDefaultFilter] < rmse[f]);
+        if (f != "gekf" && f != kDefaultFilter) CHECK(rmse["gekf"] < rmse[f]);
+    }
 }
 
 TEST_CASE("filters: the mount maps sensor axes to body (conventions.md examples)") {
@@ -191,7 +195,7 @@ TEST_CASE("filters: the same input gives the same output, rate from t_s or --rat
 
 TEST_CASE("filters: registry, parameters and errors") {
     const auto& r = filter_registry();
-    REQUIRE(r.size() == 7);
+    REQUIRE(r.size() == 8);
     for (const std::string& f : kAll) CHECK(find_filter(f).description.size() > 10);
     CHECK_THROWS_WITH_AS(find_filter("kalman"), doctest::Contains("seed_ekf, gekf"), std::invalid_argument);
     FilterParams p;

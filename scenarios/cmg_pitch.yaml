@@ -23,4 +23,4 @@ expect:
   min_pitch_corr: 0.996          # the seed's Table 6.1 figures as limits (measured 0.99999)
   max_pitch_rel_rms_pct: 6.5     # measured 0.3 %
   max_inclination_rmse_deg: 0.5  # measured 0.07 deg
-  inclination_beats: [gyro, madgwick]  # measured robust 0.0557 deg, gyro 0.162, madgwick 0.853 (2026-12-17)
+  inclination_beats: [gyro, madgwick]  # measured robust 0.0562 deg, gyro 0.162, madgwick 0.853 (2026-12-17)

@@ -23,4 +23,4 @@ expect:
   min_roll_corr: 0.998           # the seed's Table 6.1 figures as limits (measured 0.99999)
   max_roll_rel_rms_pct: 5.5      # measured 0.3 %
   max_inclination_rmse_deg: 0.5  # measured 0.06 deg
-  inclination_beats: [gyro, madgwick]  # measured robust 0.058 deg, gyro 0.163, madgwick 0.853 (2026-12-17)
+  inclination_beats: [gyro, madgwick]  # measured robust 0.0594 deg, gyro 0.163, madgwick 0.853 (2026-12-17)

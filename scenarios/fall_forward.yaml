@@ -21,4 +21,4 @@ expect:
   brown_outs: 0
   findings_errors: 0
   max_inclination_rmse_deg: 2    # measured 1.10 deg; roll is undefined face down (pitch near -90), inclination is not
-  inclination_beats: [gyro, madgwick]  # measured robust 0.2 deg, gyro 0.376, madgwick 1.1 (2026-12-17)
+  inclination_beats: [gyro, madgwick]  # measured robust 0.186 deg, gyro 0.376, madgwick 1.1 (2026-12-17)

@@ -31,4 +31,4 @@ expect:
   brown_outs: 0
   findings_errors: 0
   max_inclination_rmse_deg: 0.5  # measured 0.05 deg
-  inclination_beats: [gyro, madgwick]  # measured robust 0.0666 deg, gyro 0.408, madgwick 0.621 (2026-12-17)
+  inclination_beats: [gyro, madgwick]  # measured robust 0.0664 deg, gyro 0.408, madgwick 0.621 (2026-12-17)

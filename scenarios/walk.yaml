@@ -31,6 +31,6 @@ expect:
   i2c_violations: 0
   brown_outs: 0
   findings_errors: 0
-  max_inclination_rmse_deg: 0.5  # measured 0.24 deg (robust, calibrated; gyro-only 0.62 over this minute)
+  max_inclination_rmse_deg: 0.5  # measured 0.29 deg (robust, calibrated; gyro-only 0.62 over this minute)
   max_pc_lost_ticks: 0           # the PC side decodes every tick
-  inclination_beats: [gyro, madgwick]  # measured robust 0.245 deg, gyro 0.615, madgwick 0.861 (2026-12-17)
+  inclination_beats: [gyro, madgwick]  # measured robust 0.29 deg, gyro 0.615, madgwick 0.861 (2026-12-17)

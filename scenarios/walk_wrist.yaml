@@ -33,4 +33,4 @@ expect:
   findings_errors: 0
   max_pc_lost_ticks: 0           # the PC side decodes every tick
   max_inclination_rmse_deg: 0.5
-  inclination_beats: [gyro, madgwick]  # measured robust 0.251 deg, gyro 0.582, madgwick 2.11 (2026-12-17)
+  inclination_beats: [gyro, madgwick]  # measured robust 0.294 deg, gyro 0.582, madgwick 2.11 (2026-12-17)

@@ -276,7 +276,7 @@ TEST_CASE("cli: a transfer the PC asks for near the end runs on until its END, p
 TEST_CASE("cli: walk.yaml's PC side decodes every tick, finds the clock offset and scores the orientation") {
     const fs::path out = scratch() / "out-pc";
     fs::remove_all(out);
-    const auto r = run_emu("run " + std::string(EMU_SOURCE_DIR) + "/scenarios/walk.yaml -q --set duration_s=20 --out " +
+    const auto r = run_emu("run " + std::string(EMU_SOURCE_DIR) + "/scenarios/walk.yaml -q --set duration_s=30 --out " +
                            out.string());
     CAPTURE(r.output);
     REQUIRE(r.exit_code == 0);

@@ -83,7 +83,12 @@ public:
         x_.q_g = quat::tilt_from_down(-a);  // I = NED at the start
         x_.q_a = Eigen::Quaterniond::Identity();
         x_.acc1 = x_.acc2 = x_.q_g * a;
-        x_.p = p0_;  // the start is one sample's tilt: as uncertain as that (p0_deg)
+        // The start is one sample's tilt: as uncertain as that (p0_deg), and as any sample, more
+        // when |f| is off 1 g (a record that begins in motion, or a backward pass that begins in
+        // the middle of a stride).
+        f_ms_ = std::pow(a.norm() - 1.0, 2);
+        x_.p = p0_ + kf_ * kf_ * f_ms_;
+        age_s_ = 0;
         w_prev_ = w;
         b_.setZero();
         lp_w_ = w;
@@ -138,10 +143,17 @@ public:
         if (buffering_ && (!any_spell() || t_buf_ > kMaxReplay_s)) replay();
         if (!buffering_ && rest_for_s_ < rest_s_) update_motion_bias(dt);
         update_rest_bias(a, w_m, dt);
+        age_s_ += dt;
     }
 
     Eigen::Quaterniond q_nb() const override { return quat::mul(x_.q_a, x_.q_g).normalized(); }
-    double p_trace() const override { return x_.p; }
+    // The excess variance p, plus the youth of the average: until it has seen 2·tau_s of samples
+    // it is not yet the mean it is in steady state, and the smoother should lean on the other pass
+    // (accel_tilt_noise_deg², fading linearly in the average's age).
+    double p_trace() const override {
+        const double young = std::max(0.0, 1.0 - age_s_ / tau_s_);
+        return x_.p + r_ * young * young;
+    }
 
 private:
     struct State {
@@ -345,6 +357,7 @@ private:
     double rest_for_s_ = 0;
     bool rested_ = false;  // the rest estimate has had bias_tau_s to settle
     double f_ms_ = 0;
+    double age_s_ = 0;  // since start()
     Spell spell_[3];
     bool buffering_ = false;
     double t_buf_ = 0;

@@ -123,13 +123,7 @@ public:
         w_prev_ = w_m;
 
         if (!buffering_ && (gclip || any_spell())) {
-            buffering_ = true;
-            before_ = x_;
-            t_buf_ = 0;
-            inputs_.clear();
-            p_live_.clear();
-            bridges_.clear();
-            abrupt_ = false;
+            begin_buffer();
         }
         int clipped_axes = 0;
         follow_spells(w_m, gclip, t_buf_ + dt, dt);  // also keeps each axis's last two rates
@@ -228,6 +222,17 @@ private:
         }
     };
 
+    // Keep the steps from here on (and the state before them) for the replay.
+    void begin_buffer() {
+        buffering_ = true;
+        before_ = x_;
+        t_buf_ = 0;
+        inputs_.clear();
+        p_live_.clear();
+        bridges_.clear();
+        abrupt_ = false;
+    }
+
     bool any_spell() const {
         for (const Spell& sp : spell_)
             if (sp.state != Spell::outside) return true;
@@ -304,13 +309,7 @@ private:
         // A spell still open (the replay was forced by its length) goes on in a new buffer.
         for (Spell& sp : spell_) sp.t_in -= t_buf_, sp.t_first_after -= t_buf_;
         if (any_spell()) {
-            buffering_ = true;
-            before_ = x_;
-            t_buf_ = 0;
-            inputs_.clear();
-            p_live_.clear();
-            bridges_.clear();
-            abrupt_ = false;
+            begin_buffer();
         }
     }
 

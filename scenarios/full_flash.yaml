@@ -26,4 +26,4 @@ expect:
   uart_framing_errors: 0
   uart_overruns: 0
   max_pc_lost_ticks: 0           # the 9600-baud transfer arrives whole: every CRC good
-  inclination_beats: [gyro, madgwick]  # measured gekf 0.50 deg, gyro 21.8, madgwick 0.62 over the 97 min the flash holds
+  inclination_beats: [gyro, madgwick]  # measured robust 0.06 deg, gyro 21.8, madgwick 0.62 over the 97 min the flash holds (2026-12-17)

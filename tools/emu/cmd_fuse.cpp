@@ -30,7 +30,7 @@ constexpr const char* kHelp =
     "--gyro-range-dps R mark an axis clipped where |value| >= range * (1 - 3/16384) (1.5 counts of a\n"
     "14-bit converter: the MMA8451Q's +8191 counts at +-2 g is 1.99976 g); with the columns, both count.\n\n"
     "Examples:\n"
-    "  emu fuse out/walk/imu.csv --out out/walk/orientation.csv            (filter gekf)\n"
+    "  emu fuse out/walk/imu.csv --out out/walk/orientation.csv            (filter robust)\n"
     "  emu fuse imu.csv --filter seed_ekf --out o.csv      the seed's EKF, with p_trace (its Fig 6.3)\n"
     "  emu fuse imu.csv --filter madgwick --param beta=0.1 --out o.csv\n"
     "  emu fuse imu.csv --mount 0,90,0 --out o.csv         board mounted pitched 90 deg on the segment\n"

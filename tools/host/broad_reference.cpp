@@ -7,7 +7,7 @@
 namespace emu::host {
 
 std::optional<BroadReference> broad_reference(const std::string& trial) {
-    // data/broad/README.md, "Reference figures" (the same table in ../shared/data/broad/README.md).
+    // data/broad/README.md, "Reference figures".
     static const std::map<std::string, BroadReference> by_number = {
         {"03", {0.420, 0.672}}, {"07", {1.023, 31.0}},  {"09", {0.874, 31.7}}, {"10", {0.299, 0.292}},
         {"12", {0.254, 0.247}}, {"15", {0.470, 3.61}}, {"25", {0.382, 0.412}}, {"27", {0.370, 0.766}}};

@@ -28,7 +28,8 @@
 // trapezoidal rule of the other filters). On BROAD, 4 ms is best on all eight trials
 // (docs/filters.md).
 //
-// The gyro clipped (ImuSample::gyro_clipped, or |rate| at gyro_range_dps): a clipped axis reads a
+// The gyro clipped (ImuSample::gyro_clipped: the decoder's end counts, device_like, or
+// `emu fuse --gyro-range-dps`): a clipped axis reads a
 // lower bound on the rate, so while it is clipped the attitude's uncertainty p (rad², of ā_I's
 // direction) grows by clip_rate_sigma_dps per second, and the average's gain rises from its
 // steady dt/tau_s to p/(p + r), r the sample's apparent-tilt variance: larger when | |f| − 1 g |
@@ -65,7 +66,6 @@ public:
           s_clip_(p("clip_rate_sigma_dps") * quat::kRadPerDeg),
           bridge_sigma_(p("bridge_sigma")),
           e_max_(p("clip_rate_max_dps") * quat::kRadPerDeg),
-          gyro_range_(p("gyro_range_dps") * quat::kRadPerDeg),
           f_window_s_(p("f_window_s")),
           rest_w_(p("rest_gyro_dps") * quat::kRadPerDeg),
           rest_a_(p("rest_accel_g")),
@@ -74,7 +74,6 @@ public:
           gyro_delay_s_(p("gyro_delay_s")),
           p0_(std::pow(p("p0_deg") * quat::kRadPerDeg, 2)),
           bias_motion_tau_(p("bias_motion_tau_s")),
-
           bias_max_(p("bias_max_dps") * quat::kRadPerDeg) {}
 
     void set_sensor_axes(const Eigen::Matrix3d& body_from_sensor) override { b_from_s_ = body_from_sensor; }
@@ -111,13 +110,12 @@ public:
     // |f| ≥ 2 g, so the apparent-tilt noise below already counts at least 1 g of linear
     // acceleration in it and in its neighbours (f_window_s).
     void step_flagged(const Eigen::Vector3d& a, const Eigen::Vector3d& w_m, double dt, std::uint8_t /*aclip*/,
-                      std::uint8_t gclip_in) override {
-        const std::uint8_t gclip = gclip_in | clip_bits(w_m, gyro_range_);
-        // The step's rate: at its middle shifted by the gyro's delay (see above), less the bias.
+                      std::uint8_t gclip) override {
         // The recent size of | |f| − 1 g | (its mean square over ~f_window_s): motion acceleration
         // lasts, so a sample near 1 g in the middle of a shake is no better than its neighbours.
         const double dev = a.norm() - 1.0;
         f_ms_ += std::min(1.0, dt / f_window_s_) * (dev * dev - f_ms_);
+        // The step's rate: at its middle shifted by the gyro's delay (see above), less the bias.
         const double x = std::clamp(gyro_delay_s_ / dt - 0.5, -1.5, 1.0);
         const Input in{w_m + x * (w_m - w_prev_) - b_, a, dt, a.norm() > 1e-6, f_ms_};
         w_prev_ = w_m;
@@ -125,15 +123,16 @@ public:
         if (!buffering_ && (gclip || any_spell())) {
             begin_buffer();
         }
-        int clipped_axes = 0;
         follow_spells(w_m, gclip, t_buf_ + dt, dt);  // also keeps each axis's last two rates
+        // Each clipped axis adds clip_rate_sigma·dt of uncertainty (gclip is 0 unless buffering).
+        const int clipped_axes = (gclip & 1) + ((gclip >> 1) & 1) + ((gclip >> 2) & 1);
+        const double p_clip = clipped_axes * std::pow(s_clip_ * dt, 2);
         if (buffering_) {
-            for (int j = 0; j < 3; ++j) clipped_axes += (gclip >> j) & 1;
             inputs_.push_back(in);
-            p_live_.push_back(clipped_axes * std::pow(s_clip_ * dt, 2));
+            p_live_.push_back(p_clip);
             t_buf_ += dt;
         }
-        advance(x_, in, Eigen::Vector3d::Zero(), clipped_axes * std::pow(s_clip_ * dt, 2));
+        advance(x_, in, Eigen::Vector3d::Zero(), p_clip);
         if (buffering_ && (!any_spell() || t_buf_ > kMaxReplay_s)) replay();
         if (!buffering_ && rest_for_s_ < rest_s_) update_motion_bias(dt);
         update_rest_bias(a, w_m, dt);
@@ -141,7 +140,7 @@ public:
     }
 
     Eigen::Quaterniond q_nb() const override { return quat::mul(x_.q_a, x_.q_g).normalized(); }
-    // The excess variance p, plus the youth of the average: until it has seen 2·tau_s of samples
+    // The excess variance p, plus the youth of the average: until it has seen tau_s of samples
     // it is not yet the mean it is in steady state, and the smoother should lean on the other pass
     // (accel_tilt_noise_deg², fading linearly in the average's age).
     double p_trace() const override {
@@ -186,15 +185,6 @@ private:
             x.q_a = quat::mul(c, x.q_a).normalized();
             x.corr = 2.0 * c.vec();
         }
-    }
-
-    std::uint8_t clip_bits(const Eigen::Vector3d& v_b, double range) const {
-        if (!(range > 0)) return 0;
-        const Eigen::Vector3d v_s = b_from_s_.transpose() * v_b;
-        std::uint8_t bits = 0;
-        for (int i = 0; i < 3; ++i)
-            if (std::abs(v_s(i)) >= range * (1.0 - 1e-3)) bits |= static_cast<std::uint8_t>(1u << i);
-        return bits;
     }
 
     // The rate is smooth (bounded angular acceleration), so across a spell of t seconds beyond
@@ -347,7 +337,7 @@ private:
 
     static constexpr double kMaxReplay_s = 2.0;  // a spell longer than this is replayed in parts
 
-    const double tau_s_, r_, kf_, s_clip_, bridge_sigma_, e_max_, gyro_range_, f_window_s_, rest_w_, rest_a_,
+    const double tau_s_, r_, kf_, s_clip_, bridge_sigma_, e_max_, f_window_s_, rest_w_, rest_a_,
         rest_s_, bias_tau_, gyro_delay_s_, p0_, bias_motion_tau_, bias_max_;
     Eigen::Matrix3d b_from_s_ = Eigen::Matrix3d::Identity();
     State x_, before_;
@@ -379,7 +369,6 @@ FilterInfo robust_info() {
         {"clip_rate_sigma_dps", 1000.0, "while the gyro is clipped, the attitude's uncertainty grows this fast, deg/s"},
         {"bridge_sigma", 0.5, "uncertainty of a bridged rotation, as a fraction of it"},
         {"clip_rate_max_dps", 2000.0, "a bridge's top is at most this far beyond full scale, deg/s"},
-        {"gyro_range_dps", 0.0, "gyro full scale: |rate| at it counts as clipped (0: the data's flags only), deg/s"},
         {"f_window_s", 0.3, "how long | |f| − 1 g | is remembered in the apparent-tilt noise, s"},
         {"rest_gyro_dps", 2.0, "rest: rate within this of its 0.5 s mean, deg/s (VQF: 2)"},
         {"rest_accel_g", 0.05, "rest: specific force within this of its 0.5 s mean, g (VQF: 0.5 m/s²)"},

@@ -92,9 +92,7 @@ inline emu::host::OrientationScore run(const Data& d, const std::string& filter,
                                        const emu::host::FilterParams& p = {}, const emu::host::Mount& mount = {}) {
     // The synthetic gyro is the exact rate at each sample's time: no filter delay to compensate
     // (robust's gyro_delay_s, docs/filters.md), unless the test sets one.
-    emu::host::FilterParams q = p;
-    for (const auto& spec : emu::host::find_filter(filter).params)
-        if (spec.name == "gyro_delay_s" && !q.values.count(spec.name)) q.values[spec.name] = 0.0;
+    const emu::host::FilterParams q = emu::host::without_gyro_delay(filter, p);
     return emu::host::score_orientation(emu::host::fuse(d.imu, filter, q, mount), d.truth, from_s);
 }
 

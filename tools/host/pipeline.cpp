@@ -88,9 +88,7 @@ std::vector<OrientationSample> fuse_segments(const std::vector<ImuSeries>& segme
     // The segments were put on the truth's clock by matching the decoded gyro with the true rate
     // (align.hpp), which takes the gyro's DLPF delay out of the time base: a filter that would
     // compensate a gyro delay (robust's gyro_delay_s) is told 0 unless the scenario says otherwise.
-    FilterParams p = params;
-    for (const auto& spec : find_filter(filter).params)
-        if (spec.name == "gyro_delay_s" && !p.values.count(spec.name)) p.values[spec.name] = 0.0;
+    const FilterParams p = without_gyro_delay(filter, params);
     std::vector<OrientationSample> all;
     for (const auto& part : segments) {
         if (part.samples.size() < 2) continue;

@@ -94,6 +94,11 @@ const FilterInfo& find_filter(const std::string& name);
 // filter's parameters.
 ParamValues resolve_params(const FilterInfo& info, const FilterParams& given);
 
+// `given` for data whose gyro samples are on time (no filter delay to compensate): a filter that
+// has a gyro_delay_s parameter (robust) gets 0 unless `given` sets it. For emulator runs, whose
+// time base is aligned on the gyro, and for synthetic data with the exact rate.
+FilterParams without_gyro_delay(const std::string& filter, FilterParams given);
+
 // Runs `filter` over the series: maps each sample into B with the mount (v_B =
 // mount.body_from_sensor() · v_S, gyro deg/s → rad/s) and steps the filter with dt = the
 // difference of t_s, or 1/rate_hz if rate_hz > 0. One output sample per input sample, at the

@@ -61,7 +61,16 @@ ParamValues resolve_params(const FilterInfo& info, const FilterParams& given) {
     return v;
 }
 
+FilterParams without_gyro_delay(const std::string& filter, FilterParams given) {
+    for (const auto& spec : find_filter(filter).params)
+        if (spec.name == "gyro_delay_s" && !given.values.count(spec.name)) given.values[spec.name] = 0.0;
+    return given;
+}
+
 namespace {
+
+// A sample whose specific force can be gravity (0.5 g < |f| < 1.5 g): where a filter may start.
+bool gravity_like(const ImuSample& s) { return s.accel_g.norm() > 0.5 && s.accel_g.norm() < 1.5; }
 
 // The backward pass of a smoother (FilterInfo::make_backward) and its combination with the
 // forward estimates in `out`: the gravity direction is the weighted mean of the two (weights
@@ -71,7 +80,6 @@ void smooth_backward(const FilterInfo& info, const ParamValues& pv, const std::v
     std::unique_ptr<Filter> f = info.make_backward(pv);
     if (!f) return;  // the filter's parameters asked for the forward pass alone
     f->set_sensor_axes(b_from_s);
-    const auto gravity_like = [](const ImuSample& s) { return s.accel_g.norm() > 0.5 && s.accel_g.norm() < 1.5; };
     const std::size_t n = samples.size();
     std::size_t k1 = n - 1;
     while (k1 > 0 && !gravity_like(samples[k1])) --k1;
@@ -116,7 +124,6 @@ std::vector<OrientationSample> fuse(const ImuSeries& series, const std::string& 
     // is all zeros (docs/formats.md: the aux data lag one sample), and a start from it takes
     // the slower filters seconds to forget. Samples before it get the start attitude.
     const auto& samples = series.samples;
-    const auto gravity_like = [](const ImuSample& s) { return s.accel_g.norm() > 0.5 && s.accel_g.norm() < 1.5; };
     const auto it = std::find_if(samples.begin(), samples.end(), gravity_like);
     const std::size_t k0 = it == samples.end() ? 0 : static_cast<std::size_t>(it - samples.begin());
     const auto accel_b = [&](const ImuSample& s) -> Eigen::Vector3d { return b_from_s * s.accel_g; };

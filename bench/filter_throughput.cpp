@@ -1,26 +1,23 @@
 // Filter throughput (issue #11: "Throughput (bench, filter only, one core): >= 2 M samples/s for
 // the default filter"). Every registered filter over BROAD trial 10 (data/broad), as recorded
-// (285.7 Hz) and as the device records it (device_like, 100 Hz), on one thread. Only the filter
-// is timed: the samples are mapped into the body frame beforehand (as fuse() maps them), then
-// each pass does what fuse() does per sample — step_flagged with the clipping flags, q_nb and
-// p_trace — without storing the output. Passes repeat until one second has gone by (and at
-// least three); the best pass counts (a shared VM's speed varies between passes), and the mean
-// is printed beside it. Exit 1 if host::kDefaultFilter is below 2 M samples/s in either
-// condition, 2 on bad input.
+// (285.7 Hz) and as the device records it (device_like, 100 Hz), on one thread. Each pass is one
+// call of fuse(), what `emu fuse` and `emu run` do with the samples short of the CSV text: the
+// mapping into the body frame, every step with its clipping flags, the stored q_nb and p_trace,
+// and for a smoother (robust, the default) the backward pass and the combination. Passes repeat
+// until one second has gone by (and at least three); the best pass counts (a shared VM's speed
+// varies between passes), and the mean is printed beside it. Exit 1 if host::kDefaultFilter is
+// below 2 M samples/s in either condition, 2 on bad input.
 //
 // Usage: emu_bench_filters [TRIAL_FILE]   (default: the source tree's data/broad trial 10)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdint>
 #include <exception>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include "tools/host/broad.hpp"
 #include "tools/host/filters/filter.hpp"
-#include "tools/host/quat.hpp"
 
 namespace {
 
@@ -32,50 +29,26 @@ constexpr double kMinTotal_s = 1.0;
 constexpr int kMinPasses = 3;
 volatile double sink;  // the filters' outputs go here, so that no pass is optimised away
 
-struct BodySample {
-    Eigen::Vector3d accel_b_g, gyro_b_rps;
-    double dt_s;
-    std::uint8_t accel_clipped, gyro_clipped;
-};
-
-std::vector<BodySample> to_body(const ImuSeries& imu) {
-    const Eigen::Matrix3d b_from_s = Mount{}.body_from_sensor();
-    std::vector<BodySample> out;
-    for (std::size_t k = 0; k < imu.samples.size(); ++k) {
-        const ImuSample& s = imu.samples[k];
-        out.push_back({b_from_s * s.accel_g, b_from_s * (s.gyro_dps * quat::kRadPerDeg),
-                       k ? s.t_s - imu.samples[k - 1].t_s : 0.0, s.accel_clipped, s.gyro_clipped});
-    }
-    return out;
-}
-
 struct Rate {
     double best = 0, mean = 0;
     double checksum = 0;  // keeps the outputs alive
 };
 
-Rate measure(const FilterInfo& info, const std::vector<BodySample>& samples) {
-    const ParamValues pv = resolve_params(info, FilterParams{});
-    const Eigen::Matrix3d b_from_s = Mount{}.body_from_sensor();
+// fuse() itself, as `emu fuse` and `emu run` call it: the samples mapped into the body frame,
+// every step with its clipping flags, q_nb and p_trace stored, and for a smoother (robust, the
+// default) the backward pass and the combination too. Only the CSV text is left out.
+Rate measure(const FilterInfo& info, const ImuSeries& imu) {
     Rate r;
     double total_s = 0;
     std::size_t total_n = 0;
     for (int pass = 0; pass < kMinPasses || total_s < kMinTotal_s; ++pass) {
         const auto t0 = Clock::now();
-        std::unique_ptr<Filter> f = info.make(pv);
-        f->set_sensor_axes(b_from_s);
-        f->start(samples.front().accel_b_g, samples.front().gyro_b_rps);
-        double sum = 0;
-        for (std::size_t k = 1; k < samples.size(); ++k) {
-            const BodySample& s = samples[k];
-            f->step_flagged(s.accel_b_g, s.gyro_b_rps, s.dt_s, s.accel_clipped, s.gyro_clipped);
-            sum += f->q_nb().w() + (info.has_p_trace ? f->p_trace() : 0.0);
-        }
+        const std::vector<OrientationSample> out = fuse(imu, info.name, FilterParams{}, Mount{});
         const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
-        r.checksum += sum;
+        r.checksum += out.back().q_nb.w() + out[out.size() / 2].q_nb.x();
         total_s += dt;
-        total_n += samples.size();
-        r.best = std::max(r.best, samples.size() / std::max(dt, 1e-9));
+        total_n += imu.samples.size();
+        r.best = std::max(r.best, imu.samples.size() / std::max(dt, 1e-9));
     }
     r.mean = total_n / std::max(total_s, 1e-9);
     return r;
@@ -88,10 +61,11 @@ int main(int argc, char** argv) {
         const std::string trial_file =
             argc > 1 ? argv[1] : broad_trial_file(std::string(EMU_SOURCE_DIR) + "/data/broad", broad_trials()[3]);
         const BroadTrial trial = read_broad(trial_file);
-        const std::vector<BodySample> recorded = to_body(trial.imu), device = to_body(device_like(trial.imu, 100.0));
-        std::printf("filter throughput, one thread, filter only: %s\n", trial_file.c_str());
+        const ImuSeries& recorded = trial.imu;
+        const ImuSeries device = device_like(trial.imu, 100.0);
+        std::printf("filter throughput, one thread, fuse() without CSV text (smoothers: both passes): %s\n", trial_file.c_str());
         std::printf("  %zu samples as recorded, %zu as the device records them (100 Hz); best pass (mean of passes)\n",
-                    recorded.size(), device.size());
+                    recorded.samples.size(), device.samples.size());
         std::printf("%-14s %22s %22s %10s  %s\n", "filter", "recorded samples/s", "device samples/s", "target", "result");
         int fail = 0;
         double checksum = 0;

@@ -97,13 +97,22 @@ void smooth_backward(const FilterInfo& info, const ParamValues& pv, const std::v
                             s.accel_clipped, s.gyro_clipped);
         OrientationSample& o = out[i];
         const double pf = std::isfinite(o.p_trace) ? o.p_trace : 0.0, pb = f->p_trace();
-        const double wf = 1.0 / (pf + floor), wb = 1.0 / (pb + floor);
+        // Weights 1/(p + floor), scaled by both denominators: one division per sample.
+        const double vf = pf + floor, vb = pb + floor;
         const Eigen::Vector3d df = quat::down_in_body(o.q_nb), db = quat::down_in_body(f->q_nb());
-        const Eigen::Vector3d d = (wf * df + wb * db).normalized();
-        // q = q_f ⊗ δ with δ the shortest rotation taking d to d_f, so that down_in_body(q) = d.
-        const Eigen::Quaterniond delta = Eigen::Quaterniond::FromTwoVectors(d, df);
+        const Eigen::Vector3d u = vb * df + vf * db;  // along the combined direction d
+        // q = q_f ⊗ δ with δ the shortest rotation taking d to d_f, so that down_in_body(q) = d:
+        // δ ∝ (1 + d·d_f, d × d_f), here times |u| (one square root less than FromTwoVectors).
+        Eigen::Quaterniond delta;
+        delta.w() = u.norm() + u.dot(df);
+        delta.vec() = u.cross(df);
+        const double n2 = delta.squaredNorm();
+        if (n2 > 1e-20 * u.squaredNorm())
+            delta.coeffs() *= 1.0 / std::sqrt(n2);
+        else  // d opposite d_f: any half turn about an axis normal to both
+            delta = Eigen::Quaterniond::FromTwoVectors(u, df);
         o.q_nb = quat::mul(o.q_nb, delta).normalized();
-        o.p_trace = 1.0 / (wf + wb) - floor;
+        o.p_trace = vf * vb / (vf + vb) - floor;  // 1 / (1/vf + 1/vb) − floor
     }
 }
 

@@ -81,6 +81,7 @@ public:
     void start(const Eigen::Vector3d& a, const Eigen::Vector3d& w) override {
         x_.q_g = quat::tilt_from_down(-a);  // I = NED at the start
         x_.q_a = Eigen::Quaterniond::Identity();
+        q_nb_ = x_.q_g;
         x_.acc1 = x_.acc2 = x_.q_g * a;
         // The start is one sample's tilt: as uncertain as that (p0_deg), and as any sample, more
         // when |f| is off 1 g (a record that begins in motion, or a backward pass that begins in
@@ -113,11 +114,12 @@ public:
                       std::uint8_t gclip) override {
         // The recent size of | |f| − 1 g | (its mean square over ~f_window_s): motion acceleration
         // lasts, so a sample near 1 g in the middle of a shake is no better than its neighbours.
-        const double dev = a.norm() - 1.0;
-        f_ms_ += std::min(1.0, dt / f_window_s_) * (dev * dev - f_ms_);
+        const double fn = a.norm();
+        const double dev = fn - 1.0;
+        const StepGains& g = gains(dt);
+        f_ms_ += g.f_ms * (dev * dev - f_ms_);
         // The step's rate: at its middle shifted by the gyro's delay (see above), less the bias.
-        const double x = std::clamp(gyro_delay_s_ / dt - 0.5, -1.5, 1.0);
-        const Input in{w_m + x * (w_m - w_prev_) - b_, a, dt, a.norm() > 1e-6, f_ms_};
+        const Input in{w_m + g.delay_x * (w_m - w_prev_) - b_, a, dt, fn, fn > 1e-6, f_ms_, g.r_scale, g.k_steady};
         w_prev_ = w_m;
 
         if (!buffering_ && (gclip || any_spell())) {
@@ -134,17 +136,18 @@ public:
         }
         advance(x_, in, Eigen::Vector3d::Zero(), p_clip);
         if (buffering_ && (!any_spell() || t_buf_ > kMaxReplay_s)) replay();
-        if (!buffering_ && rest_for_s_ < rest_s_) update_motion_bias(dt);
+        q_nb_ = renormalised(quat::mul(x_.q_a, x_.q_g));
+        if (!buffering_ && rest_for_s_ < rest_s_) update_motion_bias();
         update_rest_bias(a, w_m, dt);
         age_s_ += dt;
     }
 
-    Eigen::Quaterniond q_nb() const override { return quat::mul(x_.q_a, x_.q_g).normalized(); }
+    Eigen::Quaterniond q_nb() const override { return q_nb_; }
     // The excess variance p, plus the youth of the average: until it has seen tau_s of samples
     // it is not yet the mean it is in steady state, and the smoother should lean on the other pass
     // (accel_tilt_noise_deg², fading linearly in the average's age).
     double p_trace() const override {
-        const double young = std::max(0.0, 1.0 - age_s_ / tau_s_);
+        const double young = std::max(0.0, 1.0 - age_s_ * inv_tau_s_);
         return x_.p + r_ * young * young;
     }
 
@@ -159,32 +162,59 @@ private:
         Eigen::Vector3d w;  // the step's rate, bias removed, body, rad/s
         Eigen::Vector3d a;  // specific force at the step's end, body, g
         double dt;
+        double fn;        // |a|, g
         bool use_accel;
         double f_ms;      // mean square of | |f| − 1 g | over the last f_window_s, g²
+        double r_scale;   // 0.01 s / dt: the apparent-tilt variance is stated per 100 Hz sample
+        double k_steady;  // the average's steady gain, dt / tau_s (at most 0.5)
     };
 
     // One step of the filter proper: the gyro (plus a bridged rotation), the average, the tilt.
     void advance(State& x, const Input& in, const Eigen::Vector3d& extra_rot, double p_add) const {
-        x.q_g = quat::mul(x.q_g, quat::exp_rotvec(in.w * in.dt + extra_rot)).normalized();
+        x.q_g = renormalised(quat::mul(x.q_g, exp_small(in.w * in.dt + extra_rot)));
         x.p += p_add;
         if (in.use_accel) {
             // The apparent-tilt variance is stated per 100 Hz sample: motion acceleration is not
             // white, so more samples per second carry no more information (gekf's rule).
-            const double fn = in.a.norm();
-            const double r = (r_ + kf_ * kf_ * std::max(std::pow(fn - 1.0, 2), in.f_ms)) * (0.01 / in.dt);
+            const double dev = in.fn - 1.0;
+            const double r = (r_ + kf_ * kf_ * std::max(dev * dev, in.f_ms)) * in.r_scale;
             const double kx = x.p / (x.p + r);
-            const double k = std::max(std::min(0.5, in.dt / tau_s_), kx);
+            const double k = std::max(in.k_steady, kx);
             x.p *= 1.0 - kx;
             x.acc1 += k * (x.q_g * in.a - x.acc1);
             x.acc2 += k * (x.acc1 - x.acc2);
         }
-        const Eigen::Vector3d n = (x.q_a * x.acc2).normalized();
+        // The shortest rotation from m = R(q_a)·ā (length L) to "up" (0, 0, −L):
+        // c ∝ (L − m_z, −m_y, m_x, 0), whose squared length is 2L(L − m_z).
+        const Eigen::Vector3d m = x.q_a * x.acc2;
+        const double len = m.norm();
+        const double c2 = 2.0 * len * (len - m.z());
         x.corr.setZero();
-        if (1.0 - n.z() > 1e-12) {  // the shortest rotation from n to (0, 0, −1)
-            const Eigen::Quaterniond c = Eigen::Quaterniond(1.0 - n.z(), -n.y(), n.x(), 0.0).normalized();
-            x.q_a = quat::mul(c, x.q_a).normalized();
+        if (c2 > 2e-12 * len * len) {  // 1 − cos of the angle > 1e-12
+            const double s = 1.0 / std::sqrt(c2);
+            const Eigen::Quaterniond c((len - m.z()) * s, -m.y() * s, m.x() * s, 0.0);
+            x.q_a = renormalised(quat::mul(c, x.q_a));
             x.corr = 2.0 * c.vec();
         }
+    }
+
+    // exp of a rotation vector for the small angles of one step: the series of cos(θ/2) and
+    // sin(θ/2)/θ in θ² to the θ¹⁰ term, exact to double precision for |θ| < 0.5 rad (a step of
+    // 0.5 rad is 5000 °/s at 100 Hz); larger angles take quat::exp_rotvec. No sqrt, no libm call:
+    // this is the step's longest dependency chain.
+    static Eigen::Quaterniond exp_small(const Eigen::Vector3d& v) {
+        const double h2 = 0.25 * v.squaredNorm();  // (θ/2)²
+        if (h2 > 0.0625) return quat::exp_rotvec(v);
+        const double c = 1 - h2 / 2 * (1 - h2 / 12 * (1 - h2 / 30 * (1 - h2 / 56 * (1 - h2 / 90))));
+        const double sh = 0.5 * (1 - h2 / 6 * (1 - h2 / 20 * (1 - h2 / 42 * (1 - h2 / 72 * (1 - h2 / 110)))));
+        return Eigen::Quaterniond(c, sh * v.x(), sh * v.y(), sh * v.z());
+    }
+
+    // A product of two unit quaternions is unit to rounding: one Newton step of 1/|q| keeps it
+    // so (error O(ε²)) without a square root.
+    static Eigen::Quaterniond renormalised(const Eigen::Quaterniond& q) {
+        const double k = 1.5 - 0.5 * q.squaredNorm();
+        return Eigen::Quaterniond(k * q.w(), k * q.x(), k * q.y(), k * q.z());
     }
 
     // The rate is smooth (bounded angular acceleration), so across a spell of t seconds beyond
@@ -309,30 +339,50 @@ private:
     // term with time constant bias_motion_tau_s: Mahony, Hamel & Pflimlin 2008; VQF's motion bias
     // estimation does the same with a Kalman gain). Not while a clipped spell is buffered, nor at
     // rest, where the rest estimate is better.
-    void update_motion_bias(double dt) {
+    void update_motion_bias() {
         if (!(bias_motion_tau_ > 0)) return;
-        const Eigen::Vector3d corr_b = quat::mul(x_.q_a, x_.q_g).conjugate() * x_.corr;  // rad this step, body
+        const Eigen::Vector3d corr_b = q_nb_.conjugate() * x_.corr;  // rad this step, body
         // Until the sensor has rested once the bias is unknown: the integral is three times faster.
         const double tau = rested_ ? bias_motion_tau_ : bias_motion_tau_ / 3.0;
         // The correction is as noisy as the accelerometer's apparent tilt: weighted by r0 / r.
-        const double w = r_ / (r_ + kf_ * kf_ * f_ms_);
-        b_ -= w * (dt / tau) * corr_b / dt;
+        const double w_over_tau = r_ / (tau * (r_ + kf_ * kf_ * f_ms_));
+        b_ -= w_over_tau * corr_b;  // the correction's rate corr_b/dt, integrated over dt with gain w/tau
         for (int i = 0; i < 3; ++i) b_(i) = std::clamp(b_(i), -bias_max_, bias_max_);
     }
 
     // Rest: rate and specific force stay within thresholds of their 0.5 s means for rest_s; the
     // bias then follows the mean rate with time constant bias_tau_s.
     void update_rest_bias(const Eigen::Vector3d& a, const Eigen::Vector3d& w_m, double dt) {
-        const double k = std::min(1.0, dt / 0.5);
+        const StepGains& g = gains(dt);
+        const double k = g.rest_mean;
         lp_w_ += k * (w_m - lp_w_);
         lp_a_ += k * (a - lp_a_);
-        const bool still = (w_m - lp_w_).norm() < rest_w_ && (a - lp_a_).norm() < rest_a_ && lp_w_.norm() < 3 * rest_w_;
+        const bool still = (w_m - lp_w_).squaredNorm() < rest_w_ * rest_w_ && (a - lp_a_).squaredNorm() < rest_a_ * rest_a_ &&
+                           lp_w_.squaredNorm() < 9 * rest_w_ * rest_w_;
         rest_for_s_ = still ? rest_for_s_ + dt : 0.0;
         if (rest_for_s_ >= rest_s_ + bias_tau_) rested_ = true;
         if (rest_for_s_ >= rest_s_) {
-            b_ += std::min(1.0, dt / bias_tau_) * (lp_w_ - b_);
+            b_ += g.rest_bias * (lp_w_ - b_);
             for (int i = 0; i < 3; ++i) b_(i) = std::clamp(b_(i), -bias_max_, bias_max_);
         }
+    }
+
+    // The gains that depend on the step only through dt, computed once per distinct dt (a
+    // recording's dt is constant, and divisions are the slow part of a step).
+    struct StepGains {
+        double dt = -1, f_ms = 0, delay_x = 0, r_scale = 0, k_steady = 0, rest_mean = 0, rest_bias = 0;
+    };
+    const StepGains& gains(double dt) {
+        if (dt != gains_.dt) {
+            gains_.dt = dt;
+            gains_.f_ms = std::min(1.0, dt / f_window_s_);
+            gains_.delay_x = std::clamp(gyro_delay_s_ / dt - 0.5, -1.5, 1.0);
+            gains_.r_scale = 0.01 / dt;
+            gains_.k_steady = std::min(0.5, dt / tau_s_);
+            gains_.rest_mean = std::min(1.0, dt / 0.5);  // the 0.5 s means of rest detection
+            gains_.rest_bias = std::min(1.0, dt / bias_tau_);
+        }
+        return gains_;
     }
 
     static constexpr double kMaxReplay_s = 2.0;  // a spell longer than this is replayed in parts
@@ -341,6 +391,9 @@ private:
         rest_s_, bias_tau_, gyro_delay_s_, p0_, bias_motion_tau_, bias_max_;
     Eigen::Matrix3d b_from_s_ = Eigen::Matrix3d::Identity();
     State x_, before_;
+    StepGains gains_;
+    const double inv_tau_s_ = 1.0 / tau_s_;
+    Eigen::Quaterniond q_nb_ = Eigen::Quaterniond::Identity();  // q_a ⊗ q_g after the last step
     Eigen::Vector3d w_prev_ = Eigen::Vector3d::Zero();
     Eigen::Vector3d b_ = Eigen::Vector3d::Zero(), lp_w_ = Eigen::Vector3d::Zero(), lp_a_ = Eigen::Vector3d::Zero();
     double rest_for_s_ = 0;

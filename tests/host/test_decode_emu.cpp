@@ -4,6 +4,7 @@
 // flash.bin and uart.bin; the command's exit codes for clean, damaged and unusable input.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -11,6 +12,7 @@
 
 #include "test_decode_builder.hpp"
 #include "tools/host/log_decode.hpp"
+#include "tools/host/pipeline.hpp"
 #include "tools/host/timebase.hpp"
 
 using namespace emu::host;
@@ -76,6 +78,13 @@ TEST_CASE("decode (emulator): walk.yaml, 10 s - no damage, ~11 accelerometer and
     CHECK(s["flash"]["gyro"]["records"].get<std::size_t>() == log.gyro.sample_count());
     CHECK(s["flash"]["accel"]["records"].get<std::size_t>() == log.accel.sample_count());
     CHECK(s["flash"]["gyro"]["end"].get<std::uint64_t>() == log.gyro.bytes);
+    // The alignment a still run falls back on (the first Timer1 interrupt) agrees with the one
+    // the gyro correlation measures on this moving run, to within the gyro's filter delay (about
+    // 5 ms) and a sample: until 2026-12-23 it was one tick period (0.1 s) late.
+    REQUIRE(s["pc"]["time_offset_from"] == "gyro correlation");
+    const double from_interrupt =
+        offset_from_interrupt(s["cpu"]["isr"]["T1"]["first_s"].get<double>(), log, log.first_tick);
+    CHECK(std::abs(from_interrupt - s["pc"]["time_offset_s"].get<double>()) < 0.015);
     // At rest at first, face up: +1 g on z within the seed_board's offset and scale.
     CHECK(imu.samples.front().accel_g.z() == doctest::Approx(1.0).epsilon(0.05));
 }

@@ -52,6 +52,10 @@ constexpr double kMaxRestartGap_s = 30.0, kSegmentAnalysis_s = 30.0;
 
 }  // namespace
 
+double offset_from_interrupt(double interrupt_truth_s, const DecodedLog& log, std::uint32_t tick) {
+    return interrupt_truth_s - log.tick_time_s(tick);
+}
+
 std::vector<ImuSeries> split_segments(const ImuSeries& imu, const DecodedLog& log) {
     std::vector<ImuSeries> parts(std::max<std::size_t>(1, log.segments.size()));
     std::size_t k = 0;
@@ -172,8 +176,10 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     // Read once: the clock alignment, the orientation score and the motion score all use it.
     CsvTable truth_table;
     if (have_truth) truth_table = read_csv(truth_csv);
-    double fallback = o.fallback_offset_s;
-    if (!log.gyro.ticks.empty() || !log.accel.ticks.empty()) fallback -= log.tick_time_s(log.first_tick) - kTickPeriod_s;
+    // Until 2026-12-23 this subtracted one tick period less: every still run (night_sleep) was
+    // scored 0.1 s late, which cost it 0.1 s × the rate of each turn in the bed.
+    const bool any_tick = !log.gyro.ticks.empty() || !log.accel.ticks.empty();
+    const double fallback = any_tick ? offset_from_interrupt(o.fallback_offset_s, log, log.first_tick) : o.fallback_offset_s;
     RateTruth rt;
     if (have_truth) rt = rate_truth(truth_table);
     TimeOffset off{fallback, std::nan(""), false};
@@ -205,7 +211,7 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
                     }
             if (restart) {
                 // As the first segment's fallback (PipelineOptions::fallback_offset_s).
-                const double guess = *restart - (log.tick_time_s(sg.first_tick) - kTickPeriod_s);
+                const double guess = offset_from_interrupt(*restart, log, sg.first_tick);
                 so = TimeOffset{guess, std::nan(""), false};
                 if (have_truth && !parts[i].samples.empty() && !rt.t_s.empty()) {
                     // Within 0.15 s of it (the ISR's phase, the sensors' start): no stride to confuse.

@@ -28,8 +28,8 @@ struct PipelineOptions {
     FilterParams params;
     Mount mount;                        // the scenario's mount
     bool motion = true;                 // motion.csv and its score
-    // Truth time of the decoded time 0 when the rate correlation cannot tell (a still run):
-    // the first Timer1 interrupt minus one tick period (the emulator knows when that was).
+    // Truth time of the first Timer1 interrupt (the emulator knows it): the alignment when the
+    // rate correlation cannot tell (a still run), by offset_from_interrupt.
     double fallback_offset_s = 0;
     // Truth time of the first Timer1 interrupt after each restart of the firmware (the emulator
     // knows them): where the segment after an unknown gap begins, so that its alignment is a
@@ -45,6 +45,11 @@ struct PipelineOptions {
 // "auto" (the UART transfer when there is a complete one, else the flash image). `used` gets
 // the file's name (summary.json's pc.source). Throws DecodeError naming the file.
 DecodedLog decode_run_source(const std::string& dir, const std::string& source, std::string& used);
+// The offset onto the truth's clock (truth t = decoded t + offset) from the truth time of the
+// Timer1 interrupt that recorded `tick`: that ISR is at decoded time log.tick_time_s(tick)
+// (timebase.hpp: a tick's samples fill the period before its ISR). Used where the gyro
+// correlation cannot tell; it leaves the gyro's filter delay (a few ms) in the time base.
+double offset_from_interrupt(double interrupt_truth_s, const DecodedLog& log, std::uint32_t tick);
 // The rows of each segment of the log (split at unknown gaps), on the decoded clock: a
 // segment's rows start where its first tick's samples may start, one period before that tick's
 // ISR. One series per segment (one if the log has none).

@@ -367,13 +367,15 @@ private:
         }
     }
 
-    // The gains that depend on the step only through dt, computed once per distinct dt (a
-    // recording's dt is constant, and divisions are the slow part of a step).
+    // The gains that depend on the step only through dt, computed again only when dt moves by
+    // more than 1 ppm (a recording's dt is constant but for the last bits of its time stamps,
+    // and divisions are the slow part of a step; a gain 1 ppm off changes nothing measurable).
+    // The rotation itself always integrates over the exact dt.
     struct StepGains {
         double dt = -1, f_ms = 0, delay_x = 0, r_scale = 0, k_steady = 0, rest_mean = 0, rest_bias = 0;
     };
     const StepGains& gains(double dt) {
-        if (dt != gains_.dt) {
+        if (std::abs(dt - gains_.dt) > 1e-6 * dt) {
             gains_.dt = dt;
             gains_.f_ms = std::min(1.0, dt / f_window_s_);
             gains_.delay_x = std::clamp(gyro_delay_s_ / dt - 0.5, -1.5, 1.0);

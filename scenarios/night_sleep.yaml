@@ -20,9 +20,8 @@ expect:
   i2c_violations: 0
   brown_outs: 0
   findings_errors: 0
-  max_inclination_rmse_deg: 1    # measured 0.22 deg over 8 h
-  # Measured robust 0.225 deg, gyro 19.0, madgwick 0.198 over the 1 h 37 min the flash holds
-  # (2026-12-17): robust is better while still (0.03 against 0.06 deg per 10 min) but worse in the
-  # brief startles (9.2 against 8.2 deg at their peak), and loses to Madgwick overall, so this
-  # scenario claims only the gyro; beating Madgwick here is issue #11's open part.
-  inclination_beats: [gyro]
+  max_inclination_rmse_deg: 0.2  # measured 0.061 deg over the 1 h 37 min the flash holds (2026-12-23)
+  # Measured robust 0.061, gyro 19.0, madgwick 0.064 deg (2026-12-23). Before that day's fix of the
+  # still-run alignment (the first Timer1 interrupt, one tick period late) every filter was scored
+  # 0.1 s late and paid 0.1 s x the rate of each turn in the bed: robust 0.225, madgwick 0.198.
+  inclination_beats: [gyro, madgwick]

@@ -72,6 +72,25 @@ public:
     // the kernel); false: the CPU steps the peripheral, no kernel event is kept.
     virtual void set_kernel_steps(bool on) = 0;
 
+    // A poll loop of several SFR accesses (the SST25 BUSY wait: write SPIxBUF, poll SPIxSTAT,
+    // read SPIxBUF, again) computed in one step (Cpu, loop skip; docs/performance.md). The CPU
+    // has seen the same accesses (addresses, values, call sites) repeat with the same period;
+    // `loop` is the last period's accesses, the last of them just done. A peripheral that owns
+    // every address of the loop, and whose answers and state would be the same for the next n
+    // periods (n <= max_n, all before anything else can act), applies those n periods (what
+    // they would change: counters, the target's state) and returns n; 0: it cannot, the CPU
+    // runs the loop access by access.
+    struct LoopAccess {
+        bool write;
+        std::uint16_t address, value, mask;
+        sc_core::sc_time t;  // absolute, in the last period
+    };
+    virtual bool owns_sfr(std::uint16_t /*address*/) const { return false; }
+    virtual std::uint64_t repeat_loop(const LoopAccess* /*loop*/, int /*n_accesses*/,
+                                      const sc_core::sc_time& /*period*/, std::uint64_t /*max_n*/) {
+        return 0;
+    }
+
 protected:
     // sc_max_time() is a library call; next_step() runs at every instruction boundary.
     const sc_core::sc_time kNoStep = sc_core::sc_max_time();

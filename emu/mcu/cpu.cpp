@@ -176,6 +176,13 @@ Cpu::Cpu(sc_core::sc_module_name name, Context& ctx, std::string firmware_path)
                                RCON_SWDTEN | RCON_DPSLP});
 
     for (std::uint64_t n = 0; n < kCycleTable; ++n) cycle_table_[n] = sc_time::from_value(tcy_.value() * n);
+    if (const char* e = std::getenv("EMU_FAST_PATHS")) {
+        const std::string v = e;
+        if (v != "0" && v != "1")
+            throw std::invalid_argument(fmt::format("EMU_FAST_PATHS={}: expected 0 (every step in full, for "
+                                                    "comparison) or 1 (the default)", v));
+        fast_paths_ = v == "1";
+    }
     SC_THREAD(thread);
     // Native firmware, sanitizers and nested ISRs need far more stack than the PIC's 8 KB.
     set_stack_size(64 * 1024 * 1024);
@@ -363,6 +370,7 @@ void Cpu::dispatch(int irq, int priority) {
     ++isr_depth_;
     if (isr_depth_ > stats_.max_nesting) stats_.max_nesting = isr_depth_;
     last_read_addr_ = 0xFFFF;
+    break_loop();
     if (ctx_.trace.enabled()) {
         ctx_.trace.value("cpu.irq", irq, 8, t0);
         ctx_.trace.value("cpu.ipl", ipl(), 4, t0);
@@ -375,6 +383,7 @@ void Cpu::dispatch(int irq, int priority) {
     current_irq_ = saved_irq;
     ctx_.intc.set_current_vector(saved_irq, saved_irq >= 0 ? ipl() : 0);
     last_read_addr_ = 0xFFFF;
+    break_loop();
     auto& s = stats_.isr[name];
     if (s.count == 0) s.first = t0;
     if (s.count == 0 || s.start != stats_.resets) s.first_per_start.push_back(t0);
@@ -391,6 +400,7 @@ void Cpu::dispatch(int irq, int priority) {
 }
 
 std::uint16_t Cpu::api_read(std::uint16_t address, const void* site) {
+    const std::uint64_t ff_before = stats_.fast_forwards;
     ++stats_.sfr_accesses;
     charge(sfr_access_cycles);
     instruction_boundary();
@@ -427,6 +437,7 @@ std::uint16_t Cpu::api_read(std::uint16_t address, const void* site) {
     last_read_site_ = site;
     last_read_value_ = v;
     last_read_time_ = local_time();
+    if (!ctx_.cpu_stepped.empty()) note_access(false, address, v, 0xFFFF, site, ff_before);
     return v;
 }
 
@@ -438,9 +449,11 @@ void Cpu::api_write(std::uint16_t address, std::uint16_t value, std::uint16_t ma
     ctx_.sfrs.write(address, value, mask, local_time());
     // An instruction that enables a pending source or lowers the IPL lets it in right after.
     take_interrupts();
+    if (!ctx_.cpu_stepped.empty()) note_access(true, address, value, mask, nullptr, stats_.fast_forwards);
 }
 
 void Cpu::api_osccon(bool high, std::uint8_t value) {
+    break_loop();
     // __builtin_write_OSCCONL/H: the MOV #0x46 / #0x57 unlock sequence plus the byte write.
     charge(4);
     instruction_boundary();
@@ -451,6 +464,7 @@ void Cpu::api_osccon(bool high, std::uint8_t value) {
 }
 
 void Cpu::api_disi(std::uint16_t cycles) {
+    break_loop();
     charge(1);
     instruction_boundary();
     last_read_addr_ = 0xFFFF;
@@ -461,6 +475,7 @@ void Cpu::api_disi(std::uint16_t cycles) {
 }
 
 void Cpu::api_cycles(std::uint32_t count) {
+    break_loop();
     last_read_addr_ = 0xFFFF;
     // Computation that interrupts can preempt: advance to each due event, take what it raised.
     sc_time left = cycles_time(count);
@@ -479,6 +494,89 @@ void Cpu::api_cycles(std::uint32_t count) {
         instruction_boundary();
     }
     instruction_boundary();
+}
+
+void Cpu::note_access(bool write, std::uint16_t address, std::uint16_t value, std::uint16_t mask,
+                      const void* site, std::uint64_t ff_before) {
+    // A poll loop of several accesses (write SPIxBUF, poll SPIxSTAT, read SPIxBUF) is found as
+    // accesses equal to the one L before, at the same distance in time, L = 2..kLoopMax.
+    const int k = static_cast<int>(history_n_ % kHistory);
+    Access& a = history_[k];
+    a = {write, address, value, mask, site, local_time(), static_cast<std::uint32_t>(stats_.fast_forwards - ff_before)};
+    ++history_n_;
+    int found = 0;
+    for (int len = 2; len <= kLoopMax; ++len) {
+        if (history_n_ <= static_cast<std::uint64_t>(len)) {
+            run_[len] = 0;
+            continue;
+        }
+        const Access& b = history_[(k + kHistory - len) % kHistory];
+        if (a.write != b.write || a.address != b.address || a.value != b.value || a.mask != b.mask ||
+            a.site != b.site) {
+            run_[len] = 0;
+            continue;
+        }
+        const sc_time period = a.t - b.t;
+        if (run_[len] > 0 && period == run_period_[len]) {
+            ++run_[len];
+        } else {
+            run_[len] = 1;
+            run_period_[len] = period;
+        }
+        // Three periods alike (two equal to the one before): a loop, not a coincidence.
+        if (!found && run_[len] >= 2 * len) found = len;
+    }
+    if (found) try_skip_loop(found);
+}
+
+void Cpu::try_skip_loop(int len) {
+    // The loop's next periods are computed in one step when nothing but the loop can act
+    // before they end: no kernel activity (a sync then would be a no-op), no other CPU-stepped
+    // step, no DISI window ending, no interrupt that could be taken, no reset, no trace to
+    // write. The peripheral that owns the loop's registers says how many periods it can
+    // repeat with the same answers (context.hpp, CpuStepped::repeat_loop).
+    if (!fast_paths_ || ctx_.trace.enabled() || reset_pending_ || ctx_.power != PowerMode::run) return;
+    const sc_time t = local_time();
+    if (disi_active_ || t < disi_until_) return;
+    if (ctx_.intc.highest().priority > ipl()) return;
+    const sc_time period = run_period_[len];
+    if (period == SC_ZERO_TIME) return;
+    const int k = static_cast<int>((history_n_ - 1) % kHistory);
+    CpuStepped::LoopAccess loop[kLoopMax];
+    std::uint32_t ffs = 0;
+    CpuStepped* owner = nullptr;
+    for (int i = 0; i < len; ++i) {
+        const Access& a = history_[(k + kHistory - (len - 1 - i)) % kHistory];
+        loop[i] = {a.write, a.address, a.value, a.mask, a.t};
+        ffs += a.fast_forwards;
+        if (i == 0) {
+            for (CpuStepped* p : ctx_.cpu_stepped)
+                if (p->owns_sfr(a.address)) owner = p;
+            if (!owner) return;
+        } else if (!owner->owns_sfr(a.address)) {
+            return;
+        }
+    }
+    // Every access of the n skipped periods lies before `limit`: the last at t + n * period.
+    sc_time limit = now_ + time_to_pending_activity();
+    for (CpuStepped* p : ctx_.cpu_stepped) {
+        if (p == owner) continue;
+        const sc_time s = p->next_step();
+        if (s < limit) limit = s;
+    }
+    if (ctx_.horizon < limit) limit = ctx_.horizon;
+    if (limit <= t) return;
+    const std::uint64_t max_n = ((limit - t).value() - 1) / period.value();
+    if (max_n == 0) return;
+    const std::uint64_t n = owner->repeat_loop(loop, len, period, max_n);
+    if (n == 0) return;
+    const sc_time skipped = sc_time::from_value(period.value() * n);
+    offset_ += skipped;
+    stats_.sfr_accesses += n * static_cast<std::uint64_t>(len);
+    stats_.fast_forwards += n * ffs;
+    last_read_time_ += skipped;
+    loops_skipped_ += n;
+    break_loop();
 }
 
 void Cpu::api_reset() {
@@ -508,6 +606,7 @@ void Cpu::trace_state() {
 }
 
 void Cpu::api_pwrsav(int mode) {
+    break_loop();
     charge(pwrsav_cycles);
     instruction_boundary();
     last_read_addr_ = 0xFFFF;
@@ -586,6 +685,7 @@ void Cpu::crashed(int sig) {
 }
 
 void Cpu::reset_state() {
+    break_loop();
     offset_ = SC_ZERO_TIME;
     disi_until_ = SC_ZERO_TIME;
     disi_active_ = false;
@@ -619,6 +719,8 @@ void Cpu::thread() {
     active_cpu = this;
     resumed();
     // From here on the CPU steps these peripherals while it runs (context.hpp, CpuStepped).
+    // Without the fast paths the kernel keeps every step, as for models driven by tests.
+    if (!fast_paths_) ctx_.cpu_stepped.clear();
     for (CpuStepped* p : ctx_.cpu_stepped) p->set_kernel_steps(false);
     ResetKind kind = ResetKind::power_on;
     for (;;) {

@@ -110,6 +110,14 @@ public:
     double hang_timeout_s() const { return hang_timeout_s_; }
     void set_hang_timeout(double seconds) { hang_timeout_s_ = seconds; }
 
+    // The host-side shortcuts that give the same outputs as doing every step (docs/
+    // performance.md, "Switching the fast paths off"): CPU-stepped peripherals and the loop
+    // skip. On by default; EMU_FAST_PATHS=0 in the environment turns them off, so that a test
+    // can compare every output file of both.
+    bool fast_paths() const { return fast_paths_; }
+    void set_fast_paths(bool on) { fast_paths_ = on; }
+    std::uint64_t loops_skipped() const { return loops_skipped_; }  // periods skipped in all
+
 private:
     struct ResetRequest {};  // thrown through the firmware's frames back to thread()
 
@@ -147,6 +155,27 @@ private:
         sc_core::sc_time kernel_time, next_abs;
     };
     mutable PendingCache pending_cache_;
+    // Loop skip: the last accesses, to find a poll loop of several accesses that repeats
+    // exactly (context.hpp, CpuStepped::repeat_loop).
+    struct Access {
+        bool write;
+        std::uint16_t address, value, mask;
+        const void* site;
+        sc_core::sc_time t;  // local time after the access
+        std::uint32_t fast_forwards;  // poll fast-forwards during it
+    };
+    static constexpr int kLoopMax = 8;          // longest loop looked for, in accesses
+    static constexpr int kHistory = 4 * kLoopMax;
+    Access history_[kHistory];
+    std::uint64_t history_n_ = 0;               // accesses recorded since the last break
+    int run_[kLoopMax + 1] = {};                // accesses equal to the one L before, in a row
+    sc_core::sc_time run_period_[kLoopMax + 1];
+    void note_access(bool write, std::uint16_t address, std::uint16_t value, std::uint16_t mask, const void* site,
+                     std::uint64_t ff_before);
+    void break_loop() { history_n_ = 0; }     // something else happened: no loop across it
+    void try_skip_loop(int len);
+    bool fast_paths_ = true;
+    std::uint64_t loops_skipped_ = 0;
     void instruction_boundary();  // sync if due, take pending interrupts, honour reset requests
     void take_interrupts();
     void dispatch(int irq, int priority);

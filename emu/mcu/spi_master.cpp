@@ -397,6 +397,9 @@ void SpiMaster::complete_word(const sc_time& t_end) {
     const std::uint16_t in = exchange_word(sr_word_, sr_mode16_, sr_start_, t_end);
     shifting_ = false;
     ++words_done_;
+    last_word_end_ = t_end;
+    last_word_out_ = sr_word_;
+    last_word_in_ = in;
     if (rx_.size() >= rx_capacity()) {
         // SPIROV: a new word completed while software had not read the previous one; the new
         // word is discarded (DS39927C p.134 / chips.md 4.5, FAMILY; enhanced-mode rule = RX FIFO
@@ -530,6 +533,50 @@ void SpiMaster::set_kernel_steps(bool on) {
     kernel_steps_ = on;
     if (on) schedule();
     else completion_.cancel();
+}
+
+bool SpiMaster::owns_sfr(std::uint16_t address) const { return address == w_.stat || address == w_.buf; }
+
+std::uint64_t SpiMaster::repeat_loop(const LoopAccess* loop, int n_accesses, const sc_time& period,
+                                     std::uint64_t max_n) {
+    // What each period does here: the write to SPIxBUF starts a word (the module is idle),
+    // the word completes word_time() later (exchange with the target, SPIxIF), the SPIxSTAT
+    // polls see it, the SPIxBUF read takes it. Repeating that n times changes only the
+    // counters and the target, provided the target answers the same (spi_repeatable), the
+    // flag is already set (Intc::raise again changes nothing) and nothing else is buffered.
+    if (shifting_ || frozen_ || !tx_.empty() || !rx_.empty() || enhanced() || sr_mode16_) return 0;
+    if (!enabled() || !con1_->test(CON1_MSTEN) || !clock_running()) return 0;
+    if (!ctx_.intc.flag(w_.irq)) return 0;
+    const LoopAccess* write = nullptr;
+    int buf_reads = 0;
+    for (int i = 0; i < n_accesses; ++i) {
+        const LoopAccess& a = loop[i];
+        if (a.write) {
+            if (a.address != w_.buf || a.mask != 0xFFFF || write) return 0;
+            write = &a;
+        } else if (a.address == w_.buf) {
+            if (!write) return 0;  // the word read must be the one written in this period
+            ++buf_reads;
+        }
+    }
+    if (!write || buf_reads != 1) return 0;
+    // The word this period wrote is the last one completed, and it went to the sole target.
+    if (last_word_end_ != write->t + word_time() || last_word_out_ != write->value) return 0;
+    Pins* pins = ctx_.pins;
+    if (!route_.valid || !route_.bus || !route_.mosi_ok || !route_.miso_ok || route_.con1 != con1_->value ||
+        route_.generation != (pins ? pins->routing_generation() : 0))
+        return 0;
+    SpiTarget* target = route_.bus->sole_clean_target();
+    if (!target) return 0;
+    const auto out = static_cast<std::uint8_t>(last_word_out_), in = static_cast<std::uint8_t>(last_word_in_);
+    const std::uint64_t n = target->spi_repeatable(out, in, last_word_end_ + period, period, max_n);
+    if (n == 0) return 0;
+    target->spi_repeat(out, n);
+    route_.bus->count_repeated(n);
+    words_done_ += n;
+    last_word_end_ += sc_time::from_value(period.value() * n);
+    ctx_.intc.raise(w_.irq, last_word_end_);  // already set: no change (checked above)
+    return n;
 }
 
 void SpiMaster::completion_process() { advance(sc_core::sc_time_stamp()); }

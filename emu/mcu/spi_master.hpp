@@ -57,6 +57,12 @@ public:
     }
     void step(const sc_core::sc_time& t) override { advance(t); }
     void set_kernel_steps(bool on) override;
+    // A polled loop of one word per period (write SPIxBUF, poll SPIxSTAT, read SPIxBUF), e.g.
+    // the SST25 BUSY wait: repeated in one step when the target answers it the same
+    // (SpiTarget::spi_repeatable).
+    bool owns_sfr(std::uint16_t address) const override;
+    std::uint64_t repeat_loop(const LoopAccess* loop, int n_accesses, const sc_core::sc_time& period,
+                              std::uint64_t max_n) override;
 
     // Hard-wired per module: SFR addresses, IRQs, PPS function codes (spi_master.cpp).
     struct Wiring;
@@ -130,6 +136,9 @@ private:
     bool frozen_ = false;
     sc_core::sc_time frozen_left_;  // remaining shift time while the clock is stopped
     std::uint64_t words_done_ = 0;
+    // The last word completed: when, what went out (after DISSDO / routing) and what came in.
+    sc_core::sc_time last_word_end_;
+    std::uint16_t last_word_out_ = 0, last_word_in_ = 0;
     PowerMode power_ = PowerMode::run;
 
     TimedEvent completion_;

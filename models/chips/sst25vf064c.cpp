@@ -240,6 +240,22 @@ std::uint8_t Sst25vf064c::spi_exchange(std::uint8_t mosi, const sc_time& t) {
     }
 }
 
+std::uint64_t Sst25vf064c::spi_repeatable(std::uint8_t, std::uint8_t miso, const sc_time& first,
+                                          const sc_time& period, std::uint64_t max_n) const {
+    // Only RDSR past its opcode: what spi_exchange does for it is push the byte and answer
+    // status(t), which changes only when BUSY ends (status() and start_busy).
+    if (!selected_ || frame_.size() < 2 || frame_[0] != RDSR) return 0;
+    if (hold_function_ && pin_low(hold_)) return 0;
+    if (period <= sc_time() || status(first) != miso) return 0;
+    if (!busy(first)) return max_n;  // BUSY over: the status stays as it is
+    // Exchanges at first + k * period, k = 0..n-1, all before BUSY ends.
+    const std::uint64_t left = (busy_until_ - first).value(), per = period.value();
+    const std::uint64_t n = (left + per - 1) / per;
+    return n < max_n ? n : max_n;
+}
+
+void Sst25vf064c::spi_repeat(std::uint8_t mosi, std::uint64_t n) { frame_.insert(frame_.end(), n, mosi); }
+
 void Sst25vf064c::spi_deselect(const sc_time& t) {
     account(t);
     settle(t);

@@ -77,6 +77,12 @@ public:
     std::string spi_name() const override { return name_; }
     void spi_select(const sc_core::sc_time& t) override;
     std::uint8_t spi_exchange(std::uint8_t mosi, const sc_core::sc_time& t) override;
+    // RDSR clocked on while CS# stays low repeats the status (chips.md 3.2): the firmware's
+    // BUSY wait (sst25_wait_ready) clocks it hundreds of times per page program. Those bytes
+    // answer the same until BUSY ends, so the master may apply them in one step.
+    std::uint64_t spi_repeatable(std::uint8_t mosi, std::uint8_t miso, const sc_core::sc_time& first,
+                                 const sc_core::sc_time& period, std::uint64_t max_n) const override;
+    void spi_repeat(std::uint8_t mosi, std::uint64_t n) override;
     void spi_deselect(const sc_core::sc_time& t) override;
     double spi_max_clock_hz() const override;
 

@@ -39,6 +39,20 @@ std::uint8_t SpiBus::exchange(std::uint8_t mosi, bool mosi_connected, bool miso_
     return miso_connected ? miso : 0xFF;
 }
 
+SpiTarget* SpiBus::sole_clean_target() const {
+    SpiTarget* found = nullptr;
+    for (const auto& s : slots_) {
+        if (s.cs->level() != 0) continue;
+        if (found) return nullptr;  // contention: exchange() counts a violation per byte
+        found = s.target;
+    }
+    if (!found) return nullptr;
+    // The same checks as exchange(): a byte that would count a violation is not repeated.
+    if (mode_ >= 0 && !found->spi_supports_mode(mode_)) return nullptr;
+    if (sck_hz_ > found->spi_max_clock_hz()) return nullptr;
+    return found;
+}
+
 void SpiBus::violation(const sc_core::sc_time& t, const char* code, const std::function<std::string()>& what) {
     ++violation_count_;
     // Formatted only while kept: a misconfigured 8 MiB read violates at every byte.

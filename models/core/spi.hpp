@@ -27,6 +27,19 @@ public:
     virtual bool spi_supports_mode(int mode) const { return mode == 0 || mode == 3; }
     // Fastest clock the part accepts for the current command.
     virtual double spi_max_clock_hz() const { return 1e9; }
+
+    // Repeated exchanges in one step (docs/performance.md, issue #12): the master has just
+    // exchanged `mosi` (the target answered `miso`) and the firmware repeats that byte every
+    // `period`, the next at `first`. How many of the next exchanges (at most max_n) would
+    // answer `miso` again and leave the target in the state that n single exchanges leave it
+    // in, so that spi_repeat can apply them at once? 0 (the default): none, exchange each.
+    virtual std::uint64_t spi_repeatable(std::uint8_t /*mosi*/, std::uint8_t /*miso*/,
+                                         const sc_core::sc_time& /*first*/, const sc_core::sc_time& /*period*/,
+                                         std::uint64_t /*max_n*/) const {
+        return 0;
+    }
+    // Applies n exchanges of mosi that spi_repeatable allowed.
+    virtual void spi_repeat(std::uint8_t /*mosi*/, std::uint64_t /*n*/) {}
 };
 
 // A protocol error on the bus: the master's clocking does not suit a selected target, or
@@ -57,6 +70,13 @@ public:
                           const sc_core::sc_time& t, int& selected_count);
 
     std::uint64_t bytes() const { return bytes_; }  // bytes clocked on this bus
+
+    // The single selected target, if exactly one is selected and the master's clocking suits
+    // it (no violation would be counted): what a repeated exchange needs (SpiTarget::
+    // spi_repeatable). nullptr otherwise.
+    SpiTarget* sole_clean_target() const;
+    // n exchanges that the target applied with spi_repeat: counted as exchange() counts them.
+    void count_repeated(std::uint64_t n) { bytes_ += n; }
 
     // The master's clocking for the bytes that follow: SPI mode 0..3 (CPOL*2 + CPHA) and SCK
     // in Hz, checked against every selected target at each byte (-1 / 0: not checked).

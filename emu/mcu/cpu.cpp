@@ -51,6 +51,11 @@ const sc_time wake_from_sleep(10, sc_core::SC_US);  // with RCON.VREGS = 0 only 
 // How far the CPU may run ahead of the kernel with nothing due: long enough that a compute
 // loop costs one kernel switch per millisecond, short enough that a run's end is on time.
 const sc_time quantum(1, sc_core::SC_MS);
+// The same in a run with a horizon (emu run: RunControl's stop is a kernel event, so the CPU
+// synchronises before it whatever the quantum) and the fast paths on. A sync with nothing due
+// in the kernel changes nothing but kernel time, so outputs do not depend on the quantum;
+// a longer one saves the round trip per character of a busy-polled 9600-baud UART (1.04 ms).
+const sc_time long_quantum(100, sc_core::SC_MS);
 
 void crash_handler(int sig, siginfo_t*, void*) {
     if (active_cpu) {
@@ -316,7 +321,7 @@ void Cpu::sync_if_due() {
     // Also at each quantum: a loop with no SFR traffic must still let the kernel reach the
     // end of the run (DESIGN.md, Time: "a quantum boundary").
     if (!ctx_.cpu_stepped.empty()) step_peripherals();
-    if (offset_ >= quantum || time_to_pending_activity() <= offset_) sync();
+    if (offset_ >= quantum_ || time_to_pending_activity() <= offset_) sync();
 }
 
 void Cpu::instruction_boundary() {
@@ -721,6 +726,7 @@ void Cpu::thread() {
     // From here on the CPU steps these peripherals while it runs (context.hpp, CpuStepped).
     // Without the fast paths the kernel keeps every step, as for models driven by tests.
     if (!fast_paths_) ctx_.cpu_stepped.clear();
+    quantum_ = fast_paths_ && ctx_.horizon != never_ ? long_quantum : quantum;
     for (CpuStepped* p : ctx_.cpu_stepped) p->set_kernel_steps(false);
     ResetKind kind = ResetKind::power_on;
     for (;;) {

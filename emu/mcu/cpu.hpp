@@ -175,6 +175,7 @@ private:
     void break_loop() { history_n_ = 0; }     // something else happened: no loop across it
     void try_skip_loop(int len);
     bool fast_paths_ = true;
+    sc_core::sc_time quantum_;  // see quantum in cpu.cpp
     std::uint64_t loops_skipped_ = 0;
     void instruction_boundary();  // sync if due, take pending interrupts, honour reset requests
     void take_interrupts();

@@ -101,6 +101,7 @@ Uart::Uart(sc_core::sc_module_name name, Context& ctx, int module)
     SC_METHOD(tx_event);
     sensitive << tx_done_;
     dont_initialize();
+    ctx_.cpu_stepped.push_back(this);
     SC_METHOD(wake_end);
     sensitive << wake_clear_;
     dont_initialize();
@@ -317,7 +318,7 @@ void Uart::start_next(const sc_time& t) {
     tsr_frame_ = f;
     tsr_busy_ = true;
     tsr_end_ = f.end();
-    notify_at(tx_done_, tsr_end_);
+    if (kernel_steps_) notify_at(tx_done_, tsr_end_);
     if (tsr_line_) tsr_line_->begin(f);
     // UTXISEL 00: a character moved to the TSR; 10: ... and the buffer is now empty.
     const int isel = tx_isel();
@@ -347,6 +348,12 @@ void Uart::sync_tx(const sc_time& t) {
 }
 
 void Uart::tx_event() { sync_tx(sc_core::sc_time_stamp()); }
+
+void Uart::set_kernel_steps(bool on) {
+    kernel_steps_ = on;
+    if (on && tsr_busy_) notify_at(tx_done_, tsr_end_);
+    else tx_done_.cancel();
+}
 
 void Uart::tx_reset() {
     tx_fifo_.clear();

@@ -61,13 +61,22 @@
 
 namespace emu::mcu {
 
-class Uart : public sc_core::sc_module, public Peripheral, public emu::UartReceiver {
+class Uart : public sc_core::sc_module, public Peripheral, public CpuStepped, public emu::UartReceiver {
 public:
     SC_HAS_PROCESS(Uart);
     Uart(sc_core::sc_module_name name, Context& ctx, int module /*1 or 2*/);
 
     void reset(const sc_core::sc_time& t) override;
     void power_changed(PowerMode m, const sc_core::sc_time& t) override;
+
+    // CpuStepped: the frame in the TSR ends at tsr_end_, fixed by the bit time when it starts
+    // (DS39940D p.190); its delivery (SP3232, the PC) is a synchronous call stamped with the
+    // frame's own times, so the CPU can end it at an instruction boundary instead of a kernel
+    // event: a busy-polled transmission (UTXBF) no longer costs a kernel round trip per
+    // character.
+    sc_core::sc_time next_step() const override { return tsr_busy_ ? tsr_end_ : kNoStep; }
+    void step(const sc_core::sc_time& t) override { sync_tx(t); }
+    void set_kernel_steps(bool on) override;
 
     // emu::UartReceiver: a frame on the UxRX net.
     void uart_frame(const emu::UartFrame& f) override;
@@ -135,6 +144,7 @@ private:
     sc_core::sc_time tsr_end_;
     emu::UartLine* tsr_line_ = nullptr;  // where the frame in the TSR goes (nullptr: nowhere)
     TimedEvent tx_done_;
+    bool kernel_steps_ = true;  // see CpuStepped: false while the CPU steps the transmitter
     void wake_end();
     bool warned_unmapped_ = false, warned_no_listener_ = false, warned_isel11_ = false;
     int drive_state_ = -1;  // last peripheral_drive: -1 none, 0 low, 1 high

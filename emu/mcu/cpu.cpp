@@ -230,6 +230,10 @@ void Cpu::sync() {
 }
 
 CpuStepped* Cpu::earliest_peripheral(sc_time& at) const {
+    if (step_cache_.valid) {
+        at = step_cache_.at;
+        return step_cache_.first;
+    }
     CpuStepped* first = nullptr;
     at = never_;
     for (CpuStepped* p : ctx_.cpu_stepped) {
@@ -239,6 +243,7 @@ CpuStepped* Cpu::earliest_peripheral(sc_time& at) const {
             first = p;
         }
     }
+    step_cache_ = {true, first, at};
     return first;
 }
 
@@ -258,6 +263,7 @@ void Cpu::step_peripherals() {
         CpuStepped* first = earliest_peripheral(at);
         if (!first || at > local_time() || at - now_ >= time_to_pending_activity()) return;
         first->step(at);
+        step_cache_.valid = false;
     }
 }
 
@@ -411,6 +417,7 @@ std::uint16_t Cpu::api_read(std::uint16_t address, const void* site) {
     instruction_boundary();
     const sc_time t = local_time();
     const std::uint16_t v = ctx_.sfrs.read(address, t);
+    step_cache_.valid = false;  // the access may have started or ended a peripheral's step
     if (address == last_read_addr_ && site == last_read_site_ && v == last_read_value_ &&
         !ctx_.sfrs.time_varying(address)) {
         // The firmware is polling a register that has not changed. Nothing can change it
@@ -452,6 +459,7 @@ void Cpu::api_write(std::uint16_t address, std::uint16_t value, std::uint16_t ma
     instruction_boundary();
     last_read_addr_ = 0xFFFF;
     ctx_.sfrs.write(address, value, mask, local_time());
+    step_cache_.valid = false;  // the access may have started or ended a peripheral's step
     // An instruction that enables a pending source or lowers the IPL lets it in right after.
     take_interrupts();
     if (!ctx_.cpu_stepped.empty()) note_access(true, address, value, mask, nullptr, stats_.fast_forwards);
@@ -464,6 +472,7 @@ void Cpu::api_osccon(bool high, std::uint8_t value) {
     instruction_boundary();
     last_read_addr_ = 0xFFFF;
     auto& hook = high ? on_osccon_high : on_osccon_low;
+    step_cache_.valid = false;
     if (hook) hook(value, local_time());
     else ctx_.diag.warning(local_time(), "OSCCON", "unmodelled-sfr", "OSCCON byte write: no oscillator model attached");
 }
@@ -505,6 +514,10 @@ void Cpu::note_access(bool write, std::uint16_t address, std::uint16_t value, st
                       const void* site, std::uint64_t ff_before) {
     // A poll loop of several accesses (write SPIxBUF, poll SPIxSTAT, read SPIxBUF) is found as
     // accesses equal to the one L before, at the same distance in time, L = 2..kLoopMax.
+    if (address >= sizeof loop_sfr_ || !loop_sfr_[address]) {
+        break_loop();  // a loop the skip can take touches only one peripheral's registers
+        return;
+    }
     const int k = static_cast<int>(history_n_ % kHistory);
     Access& a = history_[k];
     a = {write, address, value, mask, site, local_time(), static_cast<std::uint32_t>(stats_.fast_forwards - ff_before)};
@@ -515,7 +528,7 @@ void Cpu::note_access(bool write, std::uint16_t address, std::uint16_t value, st
             run_[len] = 0;
             continue;
         }
-        const Access& b = history_[(k + kHistory - len) % kHistory];
+        const Access& b = history_[(static_cast<unsigned>(k) + kHistory - len) % kHistory];
         if (a.write != b.write || a.address != b.address || a.value != b.value || a.mask != b.mask ||
             a.site != b.site) {
             run_[len] = 0;
@@ -595,6 +608,7 @@ void Cpu::api_reset() {
 void Cpu::set_power(PowerMode m) {
     if (ctx_.power == m) return;
     ctx_.power = m;
+    step_cache_.valid = false;
     if (on_power) on_power(m, local_time());
     trace_state();
 }
@@ -727,7 +741,11 @@ void Cpu::thread() {
     // Without the fast paths the kernel keeps every step, as for models driven by tests.
     if (!fast_paths_) ctx_.cpu_stepped.clear();
     quantum_ = fast_paths_ && ctx_.horizon != never_ ? long_quantum : quantum;
-    for (CpuStepped* p : ctx_.cpu_stepped) p->set_kernel_steps(false);
+    for (CpuStepped* p : ctx_.cpu_stepped) {
+        p->set_kernel_steps(false);
+        for (std::uint16_t a = 0; a < sizeof loop_sfr_; a += 2)
+            if (p->owns_sfr(a)) loop_sfr_[a] = true;
+    }
     ResetKind kind = ResetKind::power_on;
     for (;;) {
         reset_state();
@@ -736,6 +754,7 @@ void Cpu::thread() {
         // EXTR for MCLR; the other flags keep their values across non-power-on resets.
         if (kind == ResetKind::power_on) rcon_->value = RCON_POR | RCON_BOR;
         else rcon_->value |= kind == ResetKind::software ? RCON_SWR : kind == ResetKind::mclr ? RCON_EXTR : RCON_BOR;
+        step_cache_.valid = false;
         if (on_reset) on_reset(kind, local_time());
         trace_state();
         if (ctx_.trace.enabled()) {

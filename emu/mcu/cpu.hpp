@@ -134,6 +134,7 @@ private:
         in_kernel_ = false;
         now_ = sc_core::sc_time_stamp();
         pending_cache_.valid = false;
+        step_cache_.valid = false;
     }
     void charge(std::uint64_t cycles) { offset_ += cycles_time(cycles); }
     void sync();
@@ -146,6 +147,18 @@ private:
     void hand_to_kernel(const sc_core::sc_time& until);  // before waiting in the kernel
     void take_back();                                     // after it
     std::vector<CpuStepped*> handed_;
+    // earliest_peripheral's answer, asked several times per access: a CPU-stepped
+    // peripheral's next step changes only in an SFR access, a step, a power change, a reset
+    // or while the kernel runs (resumed()), and each of those drops it.
+    struct StepCache {
+        bool valid = false;
+        CpuStepped* first = nullptr;
+        sc_core::sc_time at;
+    };
+    mutable StepCache step_cache_;
+    // Addresses (SFR space 0..0x7FF) of registers a CPU-stepped peripheral owns (owns_sfr):
+    // only accesses to them are looked at for the loop skip.
+    bool loop_sfr_[0x800] = {};
     const sc_core::sc_time never_ = sc_core::sc_max_time();  // a library call: asked once
     sc_core::sc_time time_to_next_boundary() const;  // from kernel time
     sc_core::sc_time time_to_pending_activity() const;

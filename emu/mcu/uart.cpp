@@ -303,7 +303,13 @@ void Uart::start_next(const sc_time& t) {
         f.stop_bits = 1;
     }
     tsr_line_ = nullptr;
-    Net* net = ctx_.pins ? ctx_.pins->output_net(pps_tx_) : nullptr;
+    // The PPS output mapping is looked up again only when it changed (it runs per character).
+    const std::uint64_t gen = ctx_.pins ? ctx_.pins->routing_generation() : 0;
+    if (gen == 0 || gen != tx_gen_) {
+        tx_net_ = ctx_.pins ? ctx_.pins->output_net(pps_tx_) : nullptr;
+        tx_gen_ = gen;
+    }
+    Net* net = tx_net_;
     if (!net) {
         report_once(warned_unmapped_, t, "tx-unmapped",
                     fmt::format("{}TX is not mapped to any pin (no RPORx field = {}): what it sends reaches nothing; "
@@ -375,6 +381,11 @@ void Uart::drive_idle(const sc_time& t) {
 // Receiver
 
 void Uart::bind_rx() {
+    // Asked at every UART register access: the PPS input mapping is read again only when it
+    // changed (Pins::routing_generation).
+    const std::uint64_t gen = ctx_.pins ? ctx_.pins->routing_generation() : 0;
+    if (gen != 0 && gen == rx_gen_) return;
+    rx_gen_ = gen;
     Net* n = ctx_.pins ? ctx_.pins->input_net(module_ == 1 ? PpsInput::U1RX : PpsInput::U2RX) : nullptr;
     if (n == rx_net_) return;
     if (rx_line_) rx_line_->remove_receiver(this);

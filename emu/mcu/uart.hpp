@@ -149,7 +149,12 @@ private:
     bool warned_unmapped_ = false, warned_no_listener_ = false, warned_isel11_ = false;
     int drive_state_ = -1;  // last peripheral_drive: -1 none, 0 low, 1 high
 
+    // Where UxTX goes, as of Pins::routing_generation() tx_gen_ (0: not looked up yet).
+    std::uint64_t tx_gen_ = 0;
+    emu::Net* tx_net_ = nullptr;
+
     // RX
+    std::uint64_t rx_gen_ = 0;  // Pins::routing_generation() when bind_rx last looked
     emu::Net* rx_net_ = nullptr;
     emu::UartLine* rx_line_ = nullptr;
     std::deque<RxChar> rx_fifo_;

@@ -85,7 +85,10 @@ public:
         std::uint16_t address, value, mask;
         sc_core::sc_time t;  // absolute, in the last period
     };
-    virtual bool owns_sfr(std::uint16_t /*address*/) const { return false; }
+    // The peripheral's own registers: only an access to one of them, a step, a power change,
+    // a reset or the kernel can change next_step() (the CPU caches it in between).
+    virtual bool owns_sfr(std::uint16_t address) const = 0;
+    virtual bool repeats_loops() const { return false; }  // implements repeat_loop
     virtual std::uint64_t repeat_loop(const LoopAccess* /*loop*/, int /*n_accesses*/,
                                       const sc_core::sc_time& /*period*/, std::uint64_t /*max_n*/) {
         return 0;

@@ -230,21 +230,20 @@ void Cpu::sync() {
 }
 
 CpuStepped* Cpu::earliest_peripheral(sc_time& at) const {
-    if (step_cache_.valid) {
-        at = step_cache_.at;
-        return step_cache_.first;
-    }
-    CpuStepped* first = nullptr;
-    at = never_;
-    for (CpuStepped* p : ctx_.cpu_stepped) {
-        const sc_time t = p->next_step();
-        if (t < at) {
-            at = t;
-            first = p;
+    if (!steps_valid_) refresh_steps();
+    if (!min_valid_) {
+        min_at_ = never_;
+        min_index_ = next_steps_.size();
+        for (std::size_t i = 0; i < next_steps_.size(); ++i) {
+            if (next_steps_[i] < min_at_) {
+                min_at_ = next_steps_[i];
+                min_index_ = i;
+            }
         }
+        min_valid_ = true;
     }
-    step_cache_ = {true, first, at};
-    return first;
+    at = min_at_;
+    return min_index_ < next_steps_.size() ? ctx_.cpu_stepped[min_index_] : nullptr;
 }
 
 sc_time Cpu::next_peripheral_step() const {
@@ -262,8 +261,9 @@ void Cpu::step_peripherals() {
         sc_time at;
         CpuStepped* first = earliest_peripheral(at);
         if (!first || at > local_time() || at - now_ >= time_to_pending_activity()) return;
+        const std::size_t i = min_index_;  // first's index (earliest_peripheral)
         first->step(at);
-        step_cache_.valid = false;
+        refresh_step(i);  // a step changes its own peripheral's next step only
     }
 }
 
@@ -417,7 +417,7 @@ std::uint16_t Cpu::api_read(std::uint16_t address, const void* site) {
     instruction_boundary();
     const sc_time t = local_time();
     const std::uint16_t v = ctx_.sfrs.read(address, t);
-    step_cache_.valid = false;  // the access may have started or ended a peripheral's step
+    accessed(address);  // an access to a CPU-stepped peripheral's register may start or end its step
     if (address == last_read_addr_ && site == last_read_site_ && v == last_read_value_ &&
         !ctx_.sfrs.time_varying(address)) {
         // The firmware is polling a register that has not changed. Nothing can change it
@@ -459,7 +459,7 @@ void Cpu::api_write(std::uint16_t address, std::uint16_t value, std::uint16_t ma
     instruction_boundary();
     last_read_addr_ = 0xFFFF;
     ctx_.sfrs.write(address, value, mask, local_time());
-    step_cache_.valid = false;  // the access may have started or ended a peripheral's step
+    accessed(address);  // as in api_read
     // An instruction that enables a pending source or lowers the IPL lets it in right after.
     take_interrupts();
     if (!ctx_.cpu_stepped.empty()) note_access(true, address, value, mask, nullptr, stats_.fast_forwards);
@@ -472,7 +472,7 @@ void Cpu::api_osccon(bool high, std::uint8_t value) {
     instruction_boundary();
     last_read_addr_ = 0xFFFF;
     auto& hook = high ? on_osccon_high : on_osccon_low;
-    step_cache_.valid = false;
+    steps_valid_ = false;
     if (hook) hook(value, local_time());
     else ctx_.diag.warning(local_time(), "OSCCON", "unmodelled-sfr", "OSCCON byte write: no oscillator model attached");
 }
@@ -594,6 +594,7 @@ void Cpu::try_skip_loop(int len) {
     stats_.fast_forwards += n * ffs;
     last_read_time_ += skipped;
     loops_skipped_ += n;
+    steps_valid_ = false;
     break_loop();
 }
 
@@ -608,7 +609,7 @@ void Cpu::api_reset() {
 void Cpu::set_power(PowerMode m) {
     if (ctx_.power == m) return;
     ctx_.power = m;
-    step_cache_.valid = false;
+    steps_valid_ = false;
     if (on_power) on_power(m, local_time());
     trace_state();
 }
@@ -741,11 +742,17 @@ void Cpu::thread() {
     // Without the fast paths the kernel keeps every step, as for models driven by tests.
     if (!fast_paths_) ctx_.cpu_stepped.clear();
     quantum_ = fast_paths_ && ctx_.horizon != never_ ? long_quantum : quantum;
-    for (CpuStepped* p : ctx_.cpu_stepped) {
+    if (ctx_.cpu_stepped.size() >= 255) throw std::logic_error("Cpu: more than 254 CPU-stepped peripherals");
+    for (std::size_t i = 0; i < ctx_.cpu_stepped.size(); ++i) {
+        CpuStepped* p = ctx_.cpu_stepped[i];
         p->set_kernel_steps(false);
         for (std::uint16_t a = 0; a < sizeof loop_sfr_; a += 2)
-            if (p->owns_sfr(a)) loop_sfr_[a] = true;
+            if (p->owns_sfr(a)) {
+                stepped_owner_[a] = static_cast<std::uint8_t>(i + 1);
+                if (p->repeats_loops()) loop_sfr_[a] = true;
+            }
     }
+    steps_valid_ = false;
     ResetKind kind = ResetKind::power_on;
     for (;;) {
         reset_state();
@@ -754,7 +761,7 @@ void Cpu::thread() {
         // EXTR for MCLR; the other flags keep their values across non-power-on resets.
         if (kind == ResetKind::power_on) rcon_->value = RCON_POR | RCON_BOR;
         else rcon_->value |= kind == ResetKind::software ? RCON_SWR : kind == ResetKind::mclr ? RCON_EXTR : RCON_BOR;
-        step_cache_.valid = false;
+        steps_valid_ = false;
         if (on_reset) on_reset(kind, local_time());
         trace_state();
         if (ctx_.trace.enabled()) {

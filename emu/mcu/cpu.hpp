@@ -134,7 +134,7 @@ private:
         in_kernel_ = false;
         now_ = sc_core::sc_time_stamp();
         pending_cache_.valid = false;
-        step_cache_.valid = false;
+        steps_valid_ = false;
     }
     void charge(std::uint64_t cycles) { offset_ += cycles_time(cycles); }
     void sync();
@@ -147,17 +147,35 @@ private:
     void hand_to_kernel(const sc_core::sc_time& until);  // before waiting in the kernel
     void take_back();                                     // after it
     std::vector<CpuStepped*> handed_;
-    // earliest_peripheral's answer, asked several times per access: a CPU-stepped
-    // peripheral's next step changes only in an SFR access, a step, a power change, a reset
-    // or while the kernel runs (resumed()), and each of those drops it.
-    struct StepCache {
-        bool valid = false;
-        CpuStepped* first = nullptr;
-        sc_core::sc_time at;
-    };
-    mutable StepCache step_cache_;
-    // Addresses (SFR space 0..0x7FF) of registers a CPU-stepped peripheral owns (owns_sfr):
-    // only accesses to them are looked at for the loop skip.
+    // Each CPU-stepped peripheral's next step, asked several times per access: it changes only
+    // in an access to the peripheral's own registers (owns_sfr), its step, a power change, a
+    // reset or while the kernel runs (resumed()); each of those refreshes it (refresh_steps).
+    mutable std::vector<sc_core::sc_time> next_steps_;  // by index in ctx_.cpu_stepped
+    mutable bool steps_valid_ = false;                  // false: refresh all before use
+    mutable bool min_valid_ = false;                    // min_at_/min_index_ are the earliest
+    mutable sc_core::sc_time min_at_;
+    mutable std::size_t min_index_ = 0;
+    void refresh_step(std::size_t i) const {
+        const sc_core::sc_time t = ctx_.cpu_stepped[i]->next_step();
+        if (t != next_steps_[i]) {
+            next_steps_[i] = t;
+            min_valid_ = false;
+        }
+    }
+    void refresh_steps() const {
+        next_steps_.resize(ctx_.cpu_stepped.size());
+        for (std::size_t i = 0; i < next_steps_.size(); ++i) next_steps_[i] = ctx_.cpu_stepped[i]->next_step();
+        steps_valid_ = true;
+        min_valid_ = false;
+    }
+    void accessed(std::uint16_t address) {  // after an SFR access
+        if (address >= sizeof stepped_owner_) steps_valid_ = false;
+        else if (stepped_owner_[address] && steps_valid_) refresh_step(stepped_owner_[address] - 1u);
+    }
+    // Addresses (SFR space 0..0x7FF) of registers a CPU-stepped peripheral owns: its index + 1
+    // (0: none); loop_sfr_: owned by one that can repeat a polled loop (the loop skip looks
+    // only at accesses to those).
+    std::uint8_t stepped_owner_[0x800] = {};
     bool loop_sfr_[0x800] = {};
     const sc_core::sc_time never_ = sc_core::sc_max_time();  // a library call: asked once
     sc_core::sc_time time_to_next_boundary() const;  // from kernel time

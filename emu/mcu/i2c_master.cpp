@@ -171,6 +171,11 @@ bool I2cMaster::clock_running() const {
     return true;
 }
 
+bool I2cMaster::owns_sfr(std::uint16_t a) const {
+    return a == rcv_.spec.address || a == trn_.spec.address || a == brg_.spec.address || a == con_.spec.address ||
+           a == stat_.spec.address || a == add_.spec.address || a == msk_.spec.address;
+}
+
 void I2cMaster::on_event() { advance(sc_core::sc_time_stamp()); }
 
 void I2cMaster::advance(const sc_time& t) {

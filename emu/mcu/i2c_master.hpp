@@ -74,6 +74,7 @@ public:
     }
     void step(const sc_core::sc_time& t) override { advance(t); }
     void set_kernel_steps(bool on) override;
+    bool owns_sfr(std::uint16_t address) const override;
 
     // For traces and summaries.
     bool busy() const { return op_ != Op::none; }  // a master event is in progress

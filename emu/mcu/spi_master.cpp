@@ -535,7 +535,9 @@ void SpiMaster::set_kernel_steps(bool on) {
     else completion_.cancel();
 }
 
-bool SpiMaster::owns_sfr(std::uint16_t address) const { return address == w_.stat || address == w_.buf; }
+bool SpiMaster::owns_sfr(std::uint16_t address) const {
+    return address == w_.stat || address == w_.buf || address == w_.con1 || address == w_.con2;
+}
 
 std::uint64_t SpiMaster::repeat_loop(const LoopAccess* loop, int n_accesses, const sc_time& period,
                                      std::uint64_t max_n) {
@@ -551,6 +553,7 @@ std::uint64_t SpiMaster::repeat_loop(const LoopAccess* loop, int n_accesses, con
     int buf_reads = 0;
     for (int i = 0; i < n_accesses; ++i) {
         const LoopAccess& a = loop[i];
+        if (a.address != w_.stat && a.address != w_.buf) return 0;
         if (a.write) {
             if (a.address != w_.buf || a.mask != 0xFFFF || write) return 0;
             write = &a;

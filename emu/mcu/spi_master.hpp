@@ -61,6 +61,7 @@ public:
     // the SST25 BUSY wait: repeated in one step when the target answers it the same
     // (SpiTarget::spi_repeatable).
     bool owns_sfr(std::uint16_t address) const override;
+    bool repeats_loops() const override { return true; }
     std::uint64_t repeat_loop(const LoopAccess* loop, int n_accesses, const sc_core::sc_time& period,
                               std::uint64_t max_n) override;
 

@@ -77,6 +77,10 @@ public:
     sc_core::sc_time next_step() const override { return tsr_busy_ ? tsr_end_ : kNoStep; }
     void step(const sc_core::sc_time& t) override { sync_tx(t); }
     void set_kernel_steps(bool on) override;
+    bool owns_sfr(std::uint16_t address) const override {
+        return address == mode_.spec.address || address == sta_.spec.address || address == txreg_.spec.address ||
+               address == rxreg_.spec.address || address == brg_.spec.address;
+    }
 
     // emu::UartReceiver: a frame on the UxRX net.
     void uart_frame(const emu::UartFrame& f) override;

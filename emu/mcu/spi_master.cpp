@@ -164,8 +164,6 @@ SpiMaster::SpiMaster(sc_core::sc_module_name name, Context& ctx, int module)
 
 // ---- configuration --------------------------------------------------------------------------
 
-bool SpiMaster::enabled() const { return stat_->test(STAT_SPIEN); }
-bool SpiMaster::enhanced() const { return con2_->test(CON2_SPIBEN); }
 
 int SpiMaster::spi_mode() const {
     // CKP = clock idle level = CPOL. CKE = 1: SDO changes on the active-to-idle edge, so data
@@ -177,6 +175,19 @@ int SpiMaster::spi_mode() const {
 }
 
 double SpiMaster::sck_hz() const {
+    // Asked for every word: computed again only when SPIxCON1 or Fcy changed.
+    const double fcy = ctx_.clock.fcy_hz();
+    if (clk_cache_.valid && clk_cache_.con1 == con1_->value && clk_cache_.fcy_hz == fcy) return clk_cache_.sck_hz;
+    clk_cache_.valid = true;
+    clk_cache_.con1 = con1_->value;
+    clk_cache_.fcy_hz = fcy;
+    const int bits = con1_->test(CON1_MODE16) ? 16 : 8;
+    clk_cache_.sck_hz = compute_sck_hz();
+    clk_cache_.word = sc_time(bits / clk_cache_.sck_hz, sc_core::SC_SEC);
+    return clk_cache_.sck_hz;
+}
+
+double SpiMaster::compute_sck_hz() const {
     // Fsck = Fcy / (primary x secondary). PPRE 11 = 1:1, 10 = 4:1, 01 = 16:1, 00 = 64:1;
     // SPRE 111 = 1:1, 110 = 2:1 ... 000 = 8:1 (research item 5, FAMILY: dsPIC33/PIC24 FRM SPI
     // "Master mode clock frequency" and dsPIC30F FRM table; encodings consistent with the table).
@@ -187,9 +198,10 @@ double SpiMaster::sck_hz() const {
 }
 
 sc_time SpiMaster::word_time() const {
-    // A word is 8 SCK periods, 16 with MODE16 (DS39940 SPI: "MODE16: 1 = 16-bit, 0 = 8-bit").
-    const int bits = con1_->test(CON1_MODE16) ? 16 : 8;
-    return sc_time(bits / sck_hz(), sc_core::SC_SEC);
+    // A word is 8 SCK periods, 16 with MODE16 (DS39940 SPI: "MODE16: 1 = 16-bit, 0 = 8-bit");
+    // sck_hz() computes it with the clock.
+    sck_hz();
+    return clk_cache_.word;
 }
 
 void SpiMaster::condition(int id, bool present, const sc_time& t, const char* code,
@@ -233,14 +245,16 @@ void SpiMaster::update_stat() {
     if (enabled()) {
         // Standard mode: SPITBF = TXB full, SPIRBF = RXB full. Enhanced mode: SPITBF = no free
         // TX slot, SPIRBF = the last free RX slot filled (chips.md 4.5; DS39881E p.145, FAMILY).
-        if (tx_.size() >= tx_capacity()) v |= STAT_SPITBF;
-        if (rx_.size() >= rx_capacity()) v |= STAT_SPIRBF;
+        const bool enh = enhanced();
+        const std::size_t cap = enh ? kFifoDepth : 1, ntx = tx_.size(), nrx = rx_.size();
+        if (ntx >= cap) v |= STAT_SPITBF;
+        if (nrx >= cap) v |= STAT_SPIRBF;
         // SRMPT, SRXMPT and SPIBEC are specified for enhanced mode; emu shows them in both.
         if (!shifting_) v |= STAT_SRMPT;
-        if (rx_.empty()) v |= STAT_SRXMPT;
+        if (nrx == 0) v |= STAT_SRXMPT;
         // SPIBEC, master: transfers pending (chips.md 4.5) = words waiting in the TX FIFO.
-        if (enhanced()) {
-            const std::uint16_t n = static_cast<std::uint16_t>(std::min<std::size_t>(tx_.size(), 7));
+        if (enh) {
+            const std::uint16_t n = static_cast<std::uint16_t>(std::min<std::size_t>(ntx, 7));
             v |= static_cast<std::uint16_t>(n << SPI1STAT_SPIBEC_POS);
         }
     }

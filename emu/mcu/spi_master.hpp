@@ -38,7 +38,7 @@ public:
     double sck_hz() const;
     // Duration of one word (8 or 16 SCK periods) at the current setting.
     sc_core::sc_time word_time() const;
-    bool enabled() const;
+    bool enabled() const { return stat_->value & 0x8000; }  // SPIxSTAT.SPIEN (b15)
     // A word is in the shift register (being shifted, or frozen by Sleep / Idle).
     bool busy() const { return shifting_; }
     // Words completed since reset (each MODE16 word counts once).
@@ -97,7 +97,16 @@ private:
     void drive_sck_idle(const sc_core::sc_time& t);
     void update_stat();
     void sisel_event(int code, const sc_core::sc_time& t);
-    bool enhanced() const;
+    bool enhanced() const { return con2_->value & 0x0001; }  // SPIxCON2.SPIBEN (b0)
+    double compute_sck_hz() const;
+    // sck_hz() and word_time() for the SPIxCON1 value and Fcy they were computed for.
+    struct ClockCache {
+        bool valid = false;
+        std::uint16_t con1 = 0;
+        double fcy_hz = 0, sck_hz = 0;
+        sc_core::sc_time word;
+    };
+    mutable ClockCache clk_cache_;
     std::size_t tx_capacity() const { return enhanced() ? kFifoDepth : 1; }
     std::size_t rx_capacity() const { return enhanced() ? kFifoDepth : 1; }
 

@@ -131,8 +131,14 @@ int Uart::rx_isel() const { return (sta_.value & STA_URXISEL) >> U1STA_URXISEL_P
 sc_time Uart::bit_time() const {
     // DS39940D p.190: BRGH = 0: Fcy/(16 (BRG+1)); BRGH = 1: Fcy/(4 (BRG+1)). In Tcy units, so
     // 9615 baud at 4 MHz is exactly 104 us.
-    const double div = (mode_.test(MODE_BRGH) ? 4.0 : 16.0) * (static_cast<double>(brg_.value) + 1.0);
-    return ctx_.clock.tcy() * div;
+    // Asked for every character: computed again only when BRGH, UxBRG or Fosc changed.
+    const bool brgh = mode_.test(MODE_BRGH);
+    if (bit_cache_.valid && bit_cache_.brgh == brgh && bit_cache_.brg == brg_.value &&
+        bit_cache_.fosc_hz == ctx_.clock.fosc_hz)
+        return bit_cache_.bit;
+    const double div = (brgh ? 4.0 : 16.0) * (static_cast<double>(brg_.value) + 1.0);
+    bit_cache_ = {true, brgh, brg_.value, ctx_.clock.fosc_hz, ctx_.clock.tcy() * div};
+    return bit_cache_.bit;
 }
 
 double Uart::baud() const { return 1.0 / bit_time().to_seconds(); }

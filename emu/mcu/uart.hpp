@@ -153,6 +153,14 @@ private:
     bool warned_unmapped_ = false, warned_no_listener_ = false, warned_isel11_ = false;
     int drive_state_ = -1;  // last peripheral_drive: -1 none, 0 low, 1 high
 
+    struct BitCache {  // bit_time() for the settings it was computed with
+        bool valid = false;
+        bool brgh = false;
+        std::uint16_t brg = 0;
+        double fosc_hz = 0;
+        sc_core::sc_time bit;
+    };
+    mutable BitCache bit_cache_;
     // Where UxTX goes, as of Pins::routing_generation() tx_gen_ (0: not looked up yet).
     std::uint64_t tx_gen_ = 0;
     emu::Net* tx_net_ = nullptr;

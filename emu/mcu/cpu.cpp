@@ -229,7 +229,7 @@ void Cpu::sync() {
     take_back();
 }
 
-CpuStepped* Cpu::earliest_peripheral(sc_time& at) const {
+CpuStepped* Cpu::earliest_peripheral_slow(sc_time& at) const {
     if (!steps_valid_) refresh_steps();
     if (!min_valid_) {
         min_at_ = never_;
@@ -244,6 +244,13 @@ CpuStepped* Cpu::earliest_peripheral(sc_time& at) const {
     }
     at = min_at_;
     return min_index_ < next_steps_.size() ? ctx_.cpu_stepped[min_index_] : nullptr;
+}
+
+bool Cpu::peripheral_step_pending() const {
+    // Whoever runs the steps (the CPU or, without the fast paths, the kernel).
+    for (const CpuStepped* p : stepped_all_)
+        if (p->next_step() != never_) return true;
+    return false;
 }
 
 sc_time Cpu::next_peripheral_step() const {
@@ -281,7 +288,7 @@ void Cpu::take_back() {
     handed_.clear();
 }
 
-sc_time Cpu::time_to_pending_activity() const {
+sc_time Cpu::time_to_pending_activity_slow() const {
     // Cached between kernel notifications (context.hpp, kernel_notifications): asked at
     // every instruction boundary, and the kernel's answer walks its queues.
     const sc_time& now = now_;
@@ -424,11 +431,11 @@ std::uint16_t Cpu::api_read(std::uint16_t address, const void* site) {
         // before the kernel's next event: jump there in whole loop periods.
         const sc_time period = t - last_read_time_;
         const sc_time to_next = time_to_next_boundary();
-        // A word still shifting on SPI or I2C (a CpuStepped step pending, due at or after the
+        // A word still shifting on SPI, I2C or the UART (a CpuStepped step pending, due at or after the
         // horizon) will change the status bits: the poll is waiting for it, not stuck, and the
         // run merely ends first (a 1500 s run ended 3 us into an SPI1STAT.SPIRBF wait and
         // reported a hang). Such a poll fast-forwards to the end like any other.
-        if (now_ + to_next >= ctx_.horizon && next_peripheral_step() == never_) {
+        if (now_ + to_next >= ctx_.horizon && !peripheral_step_pending()) {
             ctx_.diag.error(t, SfrFile::name_of(address), "poll-forever",
                             fmt::format("firmware polls {} (reads 0x{:04X}) and nothing in the simulation "
                                         "changes it before the run ends: the CPU is stuck here. Check the "
@@ -520,7 +527,8 @@ void Cpu::note_access(bool write, std::uint16_t address, std::uint16_t value, st
     }
     const int k = static_cast<int>(history_n_ % kHistory);
     Access& a = history_[k];
-    a = {write, address, value, mask, site, local_time(), static_cast<std::uint32_t>(stats_.fast_forwards - ff_before)};
+    a = {write, address, value, mask, site, local_time(), static_cast<std::uint32_t>(stats_.fast_forwards - ff_before),
+         (std::uint64_t{write} << 48) | (std::uint64_t{address} << 32) | (std::uint64_t{mask} << 16) | value};
     ++history_n_;
     int found = 0;
     for (int len = 2; len <= kLoopMax; ++len) {
@@ -529,8 +537,7 @@ void Cpu::note_access(bool write, std::uint16_t address, std::uint16_t value, st
             continue;
         }
         const Access& b = history_[(static_cast<unsigned>(k) + kHistory - len) % kHistory];
-        if (a.write != b.write || a.address != b.address || a.value != b.value || a.mask != b.mask ||
-            a.site != b.site) {
+        if (a.key != b.key || a.site != b.site) {
             run_[len] = 0;
             continue;
         }
@@ -740,6 +747,7 @@ void Cpu::thread() {
     resumed();
     // From here on the CPU steps these peripherals while it runs (context.hpp, CpuStepped).
     // Without the fast paths the kernel keeps every step, as for models driven by tests.
+    stepped_all_ = ctx_.cpu_stepped;
     if (!fast_paths_) ctx_.cpu_stepped.clear();
     quantum_ = fast_paths_ && ctx_.horizon != never_ ? long_quantum : quantum;
     if (ctx_.cpu_stepped.size() >= 255) throw std::logic_error("Cpu: more than 254 CPU-stepped peripherals");

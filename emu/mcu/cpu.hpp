@@ -141,8 +141,19 @@ private:
     void sync_if_due();
     // Peripherals the CPU steps itself (context.hpp, CpuStepped).
     sc_core::sc_time next_peripheral_step() const;  // absolute; sc_max_time() if none
+    // A word, frame or bus event still in progress on any of them, CPU- or kernel-stepped:
+    // a poll on its status at the run's end is waiting for it, not stuck.
+    bool peripheral_step_pending() const;
+    std::vector<CpuStepped*> stepped_all_;  // ctx_.cpu_stepped as registered
     // The CPU-stepped peripheral due first and when (never_ and nullptr if none).
-    CpuStepped* earliest_peripheral(sc_core::sc_time& at) const;
+    CpuStepped* earliest_peripheral(sc_core::sc_time& at) const {
+        if (steps_valid_ && min_valid_) {  // the common case, inline: asked at every boundary
+            at = min_at_;
+            return min_index_ < next_steps_.size() ? ctx_.cpu_stepped[min_index_] : nullptr;
+        }
+        return earliest_peripheral_slow(at);
+    }
+    CpuStepped* earliest_peripheral_slow(sc_core::sc_time& at) const;
     void step_peripherals();  // runs the steps due before the kernel's next activity
     void hand_to_kernel(const sc_core::sc_time& until);  // before waiting in the kernel
     void take_back();                                     // after it
@@ -179,7 +190,15 @@ private:
     bool loop_sfr_[0x800] = {};
     const sc_core::sc_time never_ = sc_core::sc_max_time();  // a library call: asked once
     sc_core::sc_time time_to_next_boundary() const;  // from kernel time
-    sc_core::sc_time time_to_pending_activity() const;
+    sc_core::sc_time time_to_pending_activity() const {
+#ifdef NDEBUG  // the cache hit, inline (debug builds check the cache on every call)
+        if (pending_cache_.valid && pending_cache_.notifications == kernel_notifications &&
+            pending_cache_.kernel_time == now_)
+            return pending_cache_.next_abs - now_;
+#endif
+        return time_to_pending_activity_slow();
+    }
+    sc_core::sc_time time_to_pending_activity_slow() const;
     struct PendingCache {
         bool valid = false;
         std::uint64_t notifications = 0;
@@ -194,6 +213,7 @@ private:
         const void* site;
         sc_core::sc_time t;  // local time after the access
         std::uint32_t fast_forwards;  // poll fast-forwards during it
+        std::uint64_t key;            // write, address, mask, value packed: one compare
     };
     static constexpr int kLoopMax = 8;          // longest loop looked for, in accesses
     static constexpr int kHistory = 4 * kLoopMax;

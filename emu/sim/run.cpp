@@ -225,6 +225,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
                 {"speed_x", wall_s > 0 ? t_end.to_seconds() / wall_s : 0.0},
                 {"fast_forwards", cs.fast_forwards},
                 {"kernel_syncs", cs.syncs},
+                {"loop_periods_skipped", m->cpu.loops_skipped()},  // docs/performance.md, issue #12
                 {"pc_wall_time_s", pc_wall_s}};
     {
         std::ofstream f(staging_dir + "/summary.json");

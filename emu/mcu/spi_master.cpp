@@ -146,8 +146,7 @@ SpiMaster::SpiMaster(sc_core::sc_module_name name, Context& ctx, int module)
     buf_ = &ctx_.sfrs.declare({w_.buf_name, w_.buf, 0, nullptr, 0xFFFF});
 
     stat_->on_read = [this](const sc_time& t) {
-        advance(t);
-        update_stat();
+        advance(t);  // which leaves SPIxSTAT current (update_stat)
         return stat_->value;
     };
     stat_->on_write = [this](std::uint16_t old, std::uint16_t, const sc_time& t) { on_stat_write(old, t); };
@@ -245,16 +244,17 @@ void SpiMaster::update_stat() {
     if (enabled()) {
         // Standard mode: SPITBF = TXB full, SPIRBF = RXB full. Enhanced mode: SPITBF = no free
         // TX slot, SPIRBF = the last free RX slot filled (chips.md 4.5; DS39881E p.145, FAMILY).
+        // (std::deque::size() is arithmetic on its nodes: standard mode, read on every poll,
+        // needs only empty().)
         const bool enh = enhanced();
-        const std::size_t cap = enh ? kFifoDepth : 1, ntx = tx_.size(), nrx = rx_.size();
-        if (ntx >= cap) v |= STAT_SPITBF;
-        if (nrx >= cap) v |= STAT_SPIRBF;
+        if (enh ? tx_.size() >= kFifoDepth : !tx_.empty()) v |= STAT_SPITBF;
+        if (enh ? rx_.size() >= kFifoDepth : !rx_.empty()) v |= STAT_SPIRBF;
         // SRMPT, SRXMPT and SPIBEC are specified for enhanced mode; emu shows them in both.
         if (!shifting_) v |= STAT_SRMPT;
-        if (nrx == 0) v |= STAT_SRXMPT;
+        if (rx_.empty()) v |= STAT_SRXMPT;
         // SPIBEC, master: transfers pending (chips.md 4.5) = words waiting in the TX FIFO.
         if (enh) {
-            const std::uint16_t n = static_cast<std::uint16_t>(std::min<std::size_t>(ntx, 7));
+            const std::uint16_t n = static_cast<std::uint16_t>(std::min<std::size_t>(tx_.size(), 7));
             v |= static_cast<std::uint16_t>(n << SPI1STAT_SPIBEC_POS);
         }
     }

@@ -51,8 +51,8 @@ const sc_time wake_from_sleep(10, sc_core::SC_US);  // with RCON.VREGS = 0 only 
 // How far the CPU may run ahead of the kernel with nothing due: long enough that a compute
 // loop costs one kernel switch per millisecond, short enough that a run's end is on time.
 const sc_time quantum(1, sc_core::SC_MS);
-// The same in a run with a horizon (emu run: RunControl's stop is a kernel event, so the CPU
-// synchronises before it whatever the quantum) and the fast paths on. A sync with nothing due
+// The same in a run that ends on a kernel event (emu run: RunControl's sc_stop, which the CPU
+// synchronises before whatever the quantum; set_ends_on_kernel_event) with the fast paths on. A sync with nothing due
 // in the kernel changes nothing but kernel time, so outputs do not depend on the quantum;
 // a longer one saves the round trip per character of a busy-polled 9600-baud UART (1.04 ms).
 const sc_time long_quantum(100, sc_core::SC_MS);
@@ -749,7 +749,7 @@ void Cpu::thread() {
     // Without the fast paths the kernel keeps every step, as for models driven by tests.
     stepped_all_ = ctx_.cpu_stepped;
     if (!fast_paths_) ctx_.cpu_stepped.clear();
-    quantum_ = fast_paths_ && ctx_.horizon != never_ ? long_quantum : quantum;
+    quantum_ = fast_paths_ && ends_on_kernel_event_ ? long_quantum : quantum;
     if (ctx_.cpu_stepped.size() >= 255) throw std::logic_error("Cpu: more than 254 CPU-stepped peripherals");
     for (std::size_t i = 0; i < ctx_.cpu_stepped.size(); ++i) {
         CpuStepped* p = ctx_.cpu_stepped[i];

@@ -116,6 +116,11 @@ public:
     // can compare every output file of both.
     bool fast_paths() const { return fast_paths_; }
     void set_fast_paths(bool on) { fast_paths_ = on; }
+    // The run ends on a kernel event (emu run: RunControl's sc_stop), not at the end of a
+    // bounded sc_start: then the CPU, which syncs before every kernel event, may use a long
+    // quantum (cpu.cpp, long_quantum). A bounded sc_start stops the kernel between events, so
+    // where the CPU is suspended depends on the quantum. Set before the run starts.
+    void set_ends_on_kernel_event(bool on) { ends_on_kernel_event_ = on; }
     std::uint64_t loops_skipped() const { return loops_skipped_; }  // periods skipped in all
 
 private:
@@ -226,6 +231,7 @@ private:
     void break_loop() { history_n_ = 0; }     // something else happened: no loop across it
     void try_skip_loop(int len);
     bool fast_paths_ = true;
+    bool ends_on_kernel_event_ = false;
     sc_core::sc_time quantum_;  // see quantum in cpu.cpp
     std::uint64_t loops_skipped_ = 0;
     void instruction_boundary();  // sync if due, take pending interrupts, honour reset requests

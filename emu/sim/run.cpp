@@ -116,6 +116,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     auto m = std::make_unique<mcu::Pic24fj64gb004>("mcu", diag, trace, clock, spec.firmware_path);
     const sc_time end(spec.duration_s, SC_SEC);
     m->ctx.horizon = end;
+    m->cpu.set_ends_on_kernel_event(true);  // RunControl below stops the run with sc_stop at an event
 
     // The board, and what only it can say (summary sections, extra files).
     std::unique_ptr<BoardSession> board;

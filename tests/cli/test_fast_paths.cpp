@@ -85,7 +85,7 @@ std::pair<std::uint64_t, std::uint64_t> compare(const std::string& name, const s
 TEST_CASE("fast paths: walk (logger, SST25 BUSY waits, I2C, PC side) gives the same files without them") {
     const auto [fast, slow] = compare("walk", "run " + std::string(EMU_SOURCE_DIR) + "/scenarios/walk.yaml --set duration_s=5");
     // The fast paths were taken: the polled SPI/I2C events and the BUSY waits cost no kernel
-    // round trip (measured 5 s: about 50 against 78 000).
+    // round trip (measured over 5 s: 51 syncs against 75 532).
     CHECK(fast * 100 < slow);
 }
 

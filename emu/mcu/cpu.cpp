@@ -51,6 +51,11 @@ const sc_time wake_from_sleep(10, sc_core::SC_US);  // with RCON.VREGS = 0 only 
 // How far the CPU may run ahead of the kernel with nothing due: long enough that a compute
 // loop costs one kernel switch per millisecond, short enough that a run's end is on time.
 const sc_time quantum(1, sc_core::SC_MS);
+// The same in a run that ends on a kernel event (emu run: RunControl's sc_stop, which the CPU
+// synchronises before whatever the quantum; set_ends_on_kernel_event) with the fast paths on. A sync with nothing due
+// in the kernel changes nothing but kernel time, so outputs do not depend on the quantum;
+// a longer one saves the round trip per character of a busy-polled 9600-baud UART (1.04 ms).
+const sc_time long_quantum(100, sc_core::SC_MS);
 
 void crash_handler(int sig, siginfo_t*, void*) {
     if (active_cpu) {
@@ -176,6 +181,13 @@ Cpu::Cpu(sc_core::sc_module_name name, Context& ctx, std::string firmware_path)
                                RCON_SWDTEN | RCON_DPSLP});
 
     for (std::uint64_t n = 0; n < kCycleTable; ++n) cycle_table_[n] = sc_time::from_value(tcy_.value() * n);
+    if (const char* e = std::getenv("EMU_FAST_PATHS")) {
+        const std::string v = e;
+        if (v != "0" && v != "1")
+            throw std::invalid_argument(fmt::format("EMU_FAST_PATHS={}: expected 0 (every step in full, for "
+                                                    "comparison) or 1 (the default)", v));
+        fast_paths_ = v == "1";
+    }
     SC_THREAD(thread);
     // Native firmware, sanitizers and nested ISRs need far more stack than the PIC's 8 KB.
     set_stack_size(64 * 1024 * 1024);
@@ -217,17 +229,28 @@ void Cpu::sync() {
     take_back();
 }
 
-CpuStepped* Cpu::earliest_peripheral(sc_time& at) const {
-    CpuStepped* first = nullptr;
-    at = never_;
-    for (CpuStepped* p : ctx_.cpu_stepped) {
-        const sc_time t = p->next_step();
-        if (t < at) {
-            at = t;
-            first = p;
+CpuStepped* Cpu::earliest_peripheral_slow(sc_time& at) const {
+    if (!steps_valid_) refresh_steps();
+    if (!min_valid_) {
+        min_at_ = never_;
+        min_index_ = next_steps_.size();
+        for (std::size_t i = 0; i < next_steps_.size(); ++i) {
+            if (next_steps_[i] < min_at_) {
+                min_at_ = next_steps_[i];
+                min_index_ = i;
+            }
         }
+        min_valid_ = true;
     }
-    return first;
+    at = min_at_;
+    return min_index_ < next_steps_.size() ? ctx_.cpu_stepped[min_index_] : nullptr;
+}
+
+bool Cpu::peripheral_step_pending() const {
+    // Whoever runs the steps (the CPU or, without the fast paths, the kernel).
+    for (const CpuStepped* p : stepped_all_)
+        if (p->next_step() != never_) return true;
+    return false;
 }
 
 sc_time Cpu::next_peripheral_step() const {
@@ -245,7 +268,9 @@ void Cpu::step_peripherals() {
         sc_time at;
         CpuStepped* first = earliest_peripheral(at);
         if (!first || at > local_time() || at - now_ >= time_to_pending_activity()) return;
+        const std::size_t i = min_index_;  // first's index (earliest_peripheral)
         first->step(at);
+        refresh_step(i);  // a step changes its own peripheral's next step only
     }
 }
 
@@ -263,7 +288,7 @@ void Cpu::take_back() {
     handed_.clear();
 }
 
-sc_time Cpu::time_to_pending_activity() const {
+sc_time Cpu::time_to_pending_activity_slow() const {
     // Cached between kernel notifications (context.hpp, kernel_notifications): asked at
     // every instruction boundary, and the kernel's answer walks its queues.
     const sc_time& now = now_;
@@ -309,7 +334,7 @@ void Cpu::sync_if_due() {
     // Also at each quantum: a loop with no SFR traffic must still let the kernel reach the
     // end of the run (DESIGN.md, Time: "a quantum boundary").
     if (!ctx_.cpu_stepped.empty()) step_peripherals();
-    if (offset_ >= quantum || time_to_pending_activity() <= offset_) sync();
+    if (offset_ >= quantum_ || time_to_pending_activity() <= offset_) sync();
 }
 
 void Cpu::instruction_boundary() {
@@ -363,6 +388,7 @@ void Cpu::dispatch(int irq, int priority) {
     ++isr_depth_;
     if (isr_depth_ > stats_.max_nesting) stats_.max_nesting = isr_depth_;
     last_read_addr_ = 0xFFFF;
+    break_loop();
     if (ctx_.trace.enabled()) {
         ctx_.trace.value("cpu.irq", irq, 8, t0);
         ctx_.trace.value("cpu.ipl", ipl(), 4, t0);
@@ -375,6 +401,7 @@ void Cpu::dispatch(int irq, int priority) {
     current_irq_ = saved_irq;
     ctx_.intc.set_current_vector(saved_irq, saved_irq >= 0 ? ipl() : 0);
     last_read_addr_ = 0xFFFF;
+    break_loop();
     auto& s = stats_.isr[name];
     if (s.count == 0) s.first = t0;
     if (s.count == 0 || s.start != stats_.resets) s.first_per_start.push_back(t0);
@@ -391,22 +418,24 @@ void Cpu::dispatch(int irq, int priority) {
 }
 
 std::uint16_t Cpu::api_read(std::uint16_t address, const void* site) {
+    const std::uint64_t ff_before = stats_.fast_forwards;
     ++stats_.sfr_accesses;
     charge(sfr_access_cycles);
     instruction_boundary();
     const sc_time t = local_time();
     const std::uint16_t v = ctx_.sfrs.read(address, t);
+    accessed(address);  // an access to a CPU-stepped peripheral's register may start or end its step
     if (address == last_read_addr_ && site == last_read_site_ && v == last_read_value_ &&
         !ctx_.sfrs.time_varying(address)) {
         // The firmware is polling a register that has not changed. Nothing can change it
         // before the kernel's next event: jump there in whole loop periods.
         const sc_time period = t - last_read_time_;
         const sc_time to_next = time_to_next_boundary();
-        // A word still shifting on SPI or I2C (a CpuStepped step pending, due at or after the
+        // A word still shifting on SPI, I2C or the UART (a CpuStepped step pending, due at or after the
         // horizon) will change the status bits: the poll is waiting for it, not stuck, and the
         // run merely ends first (a 1500 s run ended 3 us into an SPI1STAT.SPIRBF wait and
         // reported a hang). Such a poll fast-forwards to the end like any other.
-        if (now_ + to_next >= ctx_.horizon && next_peripheral_step() == never_) {
+        if (now_ + to_next >= ctx_.horizon && !peripheral_step_pending()) {
             ctx_.diag.error(t, SfrFile::name_of(address), "poll-forever",
                             fmt::format("firmware polls {} (reads 0x{:04X}) and nothing in the simulation "
                                         "changes it before the run ends: the CPU is stuck here. Check the "
@@ -427,6 +456,7 @@ std::uint16_t Cpu::api_read(std::uint16_t address, const void* site) {
     last_read_site_ = site;
     last_read_value_ = v;
     last_read_time_ = local_time();
+    if (!ctx_.cpu_stepped.empty()) note_access(false, address, v, 0xFFFF, site, ff_before);
     return v;
 }
 
@@ -436,21 +466,26 @@ void Cpu::api_write(std::uint16_t address, std::uint16_t value, std::uint16_t ma
     instruction_boundary();
     last_read_addr_ = 0xFFFF;
     ctx_.sfrs.write(address, value, mask, local_time());
+    accessed(address);  // as in api_read
     // An instruction that enables a pending source or lowers the IPL lets it in right after.
     take_interrupts();
+    if (!ctx_.cpu_stepped.empty()) note_access(true, address, value, mask, nullptr, stats_.fast_forwards);
 }
 
 void Cpu::api_osccon(bool high, std::uint8_t value) {
+    break_loop();
     // __builtin_write_OSCCONL/H: the MOV #0x46 / #0x57 unlock sequence plus the byte write.
     charge(4);
     instruction_boundary();
     last_read_addr_ = 0xFFFF;
     auto& hook = high ? on_osccon_high : on_osccon_low;
+    steps_valid_ = false;
     if (hook) hook(value, local_time());
     else ctx_.diag.warning(local_time(), "OSCCON", "unmodelled-sfr", "OSCCON byte write: no oscillator model attached");
 }
 
 void Cpu::api_disi(std::uint16_t cycles) {
+    break_loop();
     charge(1);
     instruction_boundary();
     last_read_addr_ = 0xFFFF;
@@ -461,6 +496,7 @@ void Cpu::api_disi(std::uint16_t cycles) {
 }
 
 void Cpu::api_cycles(std::uint32_t count) {
+    break_loop();
     last_read_addr_ = 0xFFFF;
     // Computation that interrupts can preempt: advance to each due event, take what it raised.
     sc_time left = cycles_time(count);
@@ -481,6 +517,94 @@ void Cpu::api_cycles(std::uint32_t count) {
     instruction_boundary();
 }
 
+void Cpu::note_access(bool write, std::uint16_t address, std::uint16_t value, std::uint16_t mask,
+                      const void* site, std::uint64_t ff_before) {
+    // A poll loop of several accesses (write SPIxBUF, poll SPIxSTAT, read SPIxBUF) is found as
+    // accesses equal to the one L before, at the same distance in time, L = 2..kLoopMax.
+    if (address >= sizeof loop_sfr_ || !loop_sfr_[address]) {
+        break_loop();  // a loop the skip can take touches only one peripheral's registers
+        return;
+    }
+    const int k = static_cast<int>(history_n_ % kHistory);
+    Access& a = history_[k];
+    a = {write, address, value, mask, site, local_time(), static_cast<std::uint32_t>(stats_.fast_forwards - ff_before),
+         (std::uint64_t{write} << 48) | (std::uint64_t{address} << 32) | (std::uint64_t{mask} << 16) | value};
+    ++history_n_;
+    int found = 0;
+    for (int len = 2; len <= kLoopMax; ++len) {
+        if (history_n_ <= static_cast<std::uint64_t>(len)) {
+            run_[len] = 0;
+            continue;
+        }
+        const Access& b = history_[(static_cast<unsigned>(k) + kHistory - len) % kHistory];
+        if (a.key != b.key || a.site != b.site) {
+            run_[len] = 0;
+            continue;
+        }
+        const sc_time period = a.t - b.t;
+        if (run_[len] > 0 && period == run_period_[len]) {
+            ++run_[len];
+        } else {
+            run_[len] = 1;
+            run_period_[len] = period;
+        }
+        // Three periods alike (two equal to the one before): a loop, not a coincidence.
+        if (!found && run_[len] >= 2 * len) found = len;
+    }
+    if (found) try_skip_loop(found);
+}
+
+void Cpu::try_skip_loop(int len) {
+    // The loop's next periods are computed in one step when nothing but the loop can act
+    // before they end: no kernel activity (a sync then would be a no-op), no other CPU-stepped
+    // step, no DISI window ending, no interrupt that could be taken, no reset, no trace to
+    // write. The peripheral that owns the loop's registers says how many periods it can
+    // repeat with the same answers (context.hpp, CpuStepped::repeat_loop).
+    if (!fast_paths_ || ctx_.trace.enabled() || reset_pending_ || ctx_.power != PowerMode::run) return;
+    const sc_time t = local_time();
+    if (disi_active_ || t < disi_until_) return;
+    if (ctx_.intc.highest().priority > ipl()) return;
+    const sc_time period = run_period_[len];
+    if (period == SC_ZERO_TIME) return;
+    const int k = static_cast<int>((history_n_ - 1) % kHistory);
+    CpuStepped::LoopAccess loop[kLoopMax];
+    std::uint32_t ffs = 0;
+    CpuStepped* owner = nullptr;
+    for (int i = 0; i < len; ++i) {
+        const Access& a = history_[(k + kHistory - (len - 1 - i)) % kHistory];
+        loop[i] = {a.write, a.address, a.value, a.mask, a.t};
+        ffs += a.fast_forwards;
+        if (i == 0) {
+            for (CpuStepped* p : ctx_.cpu_stepped)
+                if (p->owns_sfr(a.address)) owner = p;
+            if (!owner) return;
+        } else if (!owner->owns_sfr(a.address)) {
+            return;
+        }
+    }
+    // Every access of the n skipped periods lies before `limit`: the last at t + n * period.
+    sc_time limit = now_ + time_to_pending_activity();
+    for (CpuStepped* p : ctx_.cpu_stepped) {
+        if (p == owner) continue;
+        const sc_time s = p->next_step();
+        if (s < limit) limit = s;
+    }
+    if (ctx_.horizon < limit) limit = ctx_.horizon;
+    if (limit <= t) return;
+    const std::uint64_t max_n = ((limit - t).value() - 1) / period.value();
+    if (max_n == 0) return;
+    const std::uint64_t n = owner->repeat_loop(loop, len, period, max_n);
+    if (n == 0) return;
+    const sc_time skipped = sc_time::from_value(period.value() * n);
+    offset_ += skipped;
+    stats_.sfr_accesses += n * static_cast<std::uint64_t>(len);
+    stats_.fast_forwards += n * ffs;
+    last_read_time_ += skipped;
+    loops_skipped_ += n;
+    steps_valid_ = false;
+    break_loop();
+}
+
 void Cpu::api_reset() {
     charge(1);
     sync();
@@ -492,6 +616,7 @@ void Cpu::api_reset() {
 void Cpu::set_power(PowerMode m) {
     if (ctx_.power == m) return;
     ctx_.power = m;
+    steps_valid_ = false;
     if (on_power) on_power(m, local_time());
     trace_state();
 }
@@ -508,6 +633,7 @@ void Cpu::trace_state() {
 }
 
 void Cpu::api_pwrsav(int mode) {
+    break_loop();
     charge(pwrsav_cycles);
     instruction_boundary();
     last_read_addr_ = 0xFFFF;
@@ -586,6 +712,7 @@ void Cpu::crashed(int sig) {
 }
 
 void Cpu::reset_state() {
+    break_loop();
     offset_ = SC_ZERO_TIME;
     disi_until_ = SC_ZERO_TIME;
     disi_active_ = false;
@@ -619,7 +746,21 @@ void Cpu::thread() {
     active_cpu = this;
     resumed();
     // From here on the CPU steps these peripherals while it runs (context.hpp, CpuStepped).
-    for (CpuStepped* p : ctx_.cpu_stepped) p->set_kernel_steps(false);
+    // Without the fast paths the kernel keeps every step, as for models driven by tests.
+    stepped_all_ = ctx_.cpu_stepped;
+    if (!fast_paths_) ctx_.cpu_stepped.clear();
+    quantum_ = fast_paths_ && ends_on_kernel_event_ ? long_quantum : quantum;
+    if (ctx_.cpu_stepped.size() >= 255) throw std::logic_error("Cpu: more than 254 CPU-stepped peripherals");
+    for (std::size_t i = 0; i < ctx_.cpu_stepped.size(); ++i) {
+        CpuStepped* p = ctx_.cpu_stepped[i];
+        p->set_kernel_steps(false);
+        for (std::uint16_t a = 0; a < sizeof loop_sfr_; a += 2)
+            if (p->owns_sfr(a)) {
+                stepped_owner_[a] = static_cast<std::uint8_t>(i + 1);
+                if (p->repeats_loops()) loop_sfr_[a] = true;
+            }
+    }
+    steps_valid_ = false;
     ResetKind kind = ResetKind::power_on;
     for (;;) {
         reset_state();
@@ -628,6 +769,7 @@ void Cpu::thread() {
         // EXTR for MCLR; the other flags keep their values across non-power-on resets.
         if (kind == ResetKind::power_on) rcon_->value = RCON_POR | RCON_BOR;
         else rcon_->value |= kind == ResetKind::software ? RCON_SWR : kind == ResetKind::mclr ? RCON_EXTR : RCON_BOR;
+        steps_valid_ = false;
         if (on_reset) on_reset(kind, local_time());
         trace_state();
         if (ctx_.trace.enabled()) {

@@ -110,6 +110,19 @@ public:
     double hang_timeout_s() const { return hang_timeout_s_; }
     void set_hang_timeout(double seconds) { hang_timeout_s_ = seconds; }
 
+    // The host-side shortcuts that give the same outputs as doing every step (docs/
+    // performance.md, "Switching the fast paths off"): CPU-stepped peripherals and the loop
+    // skip. On by default; EMU_FAST_PATHS=0 in the environment turns them off, so that a test
+    // can compare every output file of both.
+    bool fast_paths() const { return fast_paths_; }
+    void set_fast_paths(bool on) { fast_paths_ = on; }
+    // The run ends on a kernel event (emu run: RunControl's sc_stop), not at the end of a
+    // bounded sc_start: then the CPU, which syncs before every kernel event, may use a long
+    // quantum (cpu.cpp, long_quantum). A bounded sc_start stops the kernel between events, so
+    // where the CPU is suspended depends on the quantum. Set before the run starts.
+    void set_ends_on_kernel_event(bool on) { ends_on_kernel_event_ = on; }
+    std::uint64_t loops_skipped() const { return loops_skipped_; }  // periods skipped in all
+
 private:
     struct ResetRequest {};  // thrown through the firmware's frames back to thread()
 
@@ -126,27 +139,101 @@ private:
         in_kernel_ = false;
         now_ = sc_core::sc_time_stamp();
         pending_cache_.valid = false;
+        steps_valid_ = false;
     }
     void charge(std::uint64_t cycles) { offset_ += cycles_time(cycles); }
     void sync();
     void sync_if_due();
     // Peripherals the CPU steps itself (context.hpp, CpuStepped).
     sc_core::sc_time next_peripheral_step() const;  // absolute; sc_max_time() if none
+    // A word, frame or bus event still in progress on any of them, CPU- or kernel-stepped:
+    // a poll on its status at the run's end is waiting for it, not stuck.
+    bool peripheral_step_pending() const;
+    std::vector<CpuStepped*> stepped_all_;  // ctx_.cpu_stepped as registered
     // The CPU-stepped peripheral due first and when (never_ and nullptr if none).
-    CpuStepped* earliest_peripheral(sc_core::sc_time& at) const;
+    CpuStepped* earliest_peripheral(sc_core::sc_time& at) const {
+        if (steps_valid_ && min_valid_) {  // the common case, inline: asked at every boundary
+            at = min_at_;
+            return min_index_ < next_steps_.size() ? ctx_.cpu_stepped[min_index_] : nullptr;
+        }
+        return earliest_peripheral_slow(at);
+    }
+    CpuStepped* earliest_peripheral_slow(sc_core::sc_time& at) const;
     void step_peripherals();  // runs the steps due before the kernel's next activity
     void hand_to_kernel(const sc_core::sc_time& until);  // before waiting in the kernel
     void take_back();                                     // after it
     std::vector<CpuStepped*> handed_;
+    // Each CPU-stepped peripheral's next step, asked several times per access: it changes only
+    // in an access to the peripheral's own registers (owns_sfr), its step, a power change, a
+    // reset or while the kernel runs (resumed()); each of those refreshes it (refresh_steps).
+    mutable std::vector<sc_core::sc_time> next_steps_;  // by index in ctx_.cpu_stepped
+    mutable bool steps_valid_ = false;                  // false: refresh all before use
+    mutable bool min_valid_ = false;                    // min_at_/min_index_ are the earliest
+    mutable sc_core::sc_time min_at_;
+    mutable std::size_t min_index_ = 0;
+    void refresh_step(std::size_t i) const {
+        const sc_core::sc_time t = ctx_.cpu_stepped[i]->next_step();
+        if (t != next_steps_[i]) {
+            next_steps_[i] = t;
+            min_valid_ = false;
+        }
+    }
+    void refresh_steps() const {
+        next_steps_.resize(ctx_.cpu_stepped.size());
+        for (std::size_t i = 0; i < next_steps_.size(); ++i) next_steps_[i] = ctx_.cpu_stepped[i]->next_step();
+        steps_valid_ = true;
+        min_valid_ = false;
+    }
+    void accessed(std::uint16_t address) {  // after an SFR access
+        if (address >= sizeof stepped_owner_) steps_valid_ = false;
+        else if (stepped_owner_[address] && steps_valid_) refresh_step(stepped_owner_[address] - 1u);
+    }
+    // Addresses (SFR space 0..0x7FF) of registers a CPU-stepped peripheral owns: its index + 1
+    // (0: none); loop_sfr_: owned by one that can repeat a polled loop (the loop skip looks
+    // only at accesses to those).
+    std::uint8_t stepped_owner_[0x800] = {};
+    bool loop_sfr_[0x800] = {};
     const sc_core::sc_time never_ = sc_core::sc_max_time();  // a library call: asked once
     sc_core::sc_time time_to_next_boundary() const;  // from kernel time
-    sc_core::sc_time time_to_pending_activity() const;
+    sc_core::sc_time time_to_pending_activity() const {
+#ifdef NDEBUG  // the cache hit, inline (debug builds check the cache on every call)
+        if (pending_cache_.valid && pending_cache_.notifications == kernel_notifications &&
+            pending_cache_.kernel_time == now_)
+            return pending_cache_.next_abs - now_;
+#endif
+        return time_to_pending_activity_slow();
+    }
+    sc_core::sc_time time_to_pending_activity_slow() const;
     struct PendingCache {
         bool valid = false;
         std::uint64_t notifications = 0;
         sc_core::sc_time kernel_time, next_abs;
     };
     mutable PendingCache pending_cache_;
+    // Loop skip: the last accesses, to find a poll loop of several accesses that repeats
+    // exactly (context.hpp, CpuStepped::repeat_loop).
+    struct Access {
+        bool write;
+        std::uint16_t address, value, mask;
+        const void* site;
+        sc_core::sc_time t;  // local time after the access
+        std::uint32_t fast_forwards;  // poll fast-forwards during it
+        std::uint64_t key;            // write, address, mask, value packed: one compare
+    };
+    static constexpr int kLoopMax = 8;          // longest loop looked for, in accesses
+    static constexpr int kHistory = 4 * kLoopMax;
+    Access history_[kHistory];
+    std::uint64_t history_n_ = 0;               // accesses recorded since the last break
+    int run_[kLoopMax + 1] = {};                // accesses equal to the one L before, in a row
+    sc_core::sc_time run_period_[kLoopMax + 1];
+    void note_access(bool write, std::uint16_t address, std::uint16_t value, std::uint16_t mask, const void* site,
+                     std::uint64_t ff_before);
+    void break_loop() { history_n_ = 0; }     // something else happened: no loop across it
+    void try_skip_loop(int len);
+    bool fast_paths_ = true;
+    bool ends_on_kernel_event_ = false;
+    sc_core::sc_time quantum_;  // see quantum in cpu.cpp
+    std::uint64_t loops_skipped_ = 0;
     void instruction_boundary();  // sync if due, take pending interrupts, honour reset requests
     void take_interrupts();
     void dispatch(int irq, int priority);

@@ -146,8 +146,7 @@ SpiMaster::SpiMaster(sc_core::sc_module_name name, Context& ctx, int module)
     buf_ = &ctx_.sfrs.declare({w_.buf_name, w_.buf, 0, nullptr, 0xFFFF});
 
     stat_->on_read = [this](const sc_time& t) {
-        advance(t);
-        update_stat();
+        advance(t);  // which leaves SPIxSTAT current (update_stat)
         return stat_->value;
     };
     stat_->on_write = [this](std::uint16_t old, std::uint16_t, const sc_time& t) { on_stat_write(old, t); };
@@ -164,8 +163,6 @@ SpiMaster::SpiMaster(sc_core::sc_module_name name, Context& ctx, int module)
 
 // ---- configuration --------------------------------------------------------------------------
 
-bool SpiMaster::enabled() const { return stat_->test(STAT_SPIEN); }
-bool SpiMaster::enhanced() const { return con2_->test(CON2_SPIBEN); }
 
 int SpiMaster::spi_mode() const {
     // CKP = clock idle level = CPOL. CKE = 1: SDO changes on the active-to-idle edge, so data
@@ -177,6 +174,19 @@ int SpiMaster::spi_mode() const {
 }
 
 double SpiMaster::sck_hz() const {
+    // Asked for every word: computed again only when SPIxCON1 or Fcy changed.
+    const double fcy = ctx_.clock.fcy_hz();
+    if (clk_cache_.valid && clk_cache_.con1 == con1_->value && clk_cache_.fcy_hz == fcy) return clk_cache_.sck_hz;
+    clk_cache_.valid = true;
+    clk_cache_.con1 = con1_->value;
+    clk_cache_.fcy_hz = fcy;
+    const int bits = con1_->test(CON1_MODE16) ? 16 : 8;
+    clk_cache_.sck_hz = compute_sck_hz();
+    clk_cache_.word = sc_time(bits / clk_cache_.sck_hz, sc_core::SC_SEC);
+    return clk_cache_.sck_hz;
+}
+
+double SpiMaster::compute_sck_hz() const {
     // Fsck = Fcy / (primary x secondary). PPRE 11 = 1:1, 10 = 4:1, 01 = 16:1, 00 = 64:1;
     // SPRE 111 = 1:1, 110 = 2:1 ... 000 = 8:1 (research item 5, FAMILY: dsPIC33/PIC24 FRM SPI
     // "Master mode clock frequency" and dsPIC30F FRM table; encodings consistent with the table).
@@ -187,9 +197,10 @@ double SpiMaster::sck_hz() const {
 }
 
 sc_time SpiMaster::word_time() const {
-    // A word is 8 SCK periods, 16 with MODE16 (DS39940 SPI: "MODE16: 1 = 16-bit, 0 = 8-bit").
-    const int bits = con1_->test(CON1_MODE16) ? 16 : 8;
-    return sc_time(bits / sck_hz(), sc_core::SC_SEC);
+    // A word is 8 SCK periods, 16 with MODE16 (DS39940 SPI: "MODE16: 1 = 16-bit, 0 = 8-bit");
+    // sck_hz() computes it with the clock.
+    sck_hz();
+    return clk_cache_.word;
 }
 
 void SpiMaster::condition(int id, bool present, const sc_time& t, const char* code,
@@ -233,13 +244,16 @@ void SpiMaster::update_stat() {
     if (enabled()) {
         // Standard mode: SPITBF = TXB full, SPIRBF = RXB full. Enhanced mode: SPITBF = no free
         // TX slot, SPIRBF = the last free RX slot filled (chips.md 4.5; DS39881E p.145, FAMILY).
-        if (tx_.size() >= tx_capacity()) v |= STAT_SPITBF;
-        if (rx_.size() >= rx_capacity()) v |= STAT_SPIRBF;
+        // (std::deque::size() is arithmetic on its nodes: standard mode, read on every poll,
+        // needs only empty().)
+        const bool enh = enhanced();
+        if (enh ? tx_.size() >= kFifoDepth : !tx_.empty()) v |= STAT_SPITBF;
+        if (enh ? rx_.size() >= kFifoDepth : !rx_.empty()) v |= STAT_SPIRBF;
         // SRMPT, SRXMPT and SPIBEC are specified for enhanced mode; emu shows them in both.
         if (!shifting_) v |= STAT_SRMPT;
         if (rx_.empty()) v |= STAT_SRXMPT;
         // SPIBEC, master: transfers pending (chips.md 4.5) = words waiting in the TX FIFO.
-        if (enhanced()) {
+        if (enh) {
             const std::uint16_t n = static_cast<std::uint16_t>(std::min<std::size_t>(tx_.size(), 7));
             v |= static_cast<std::uint16_t>(n << SPI1STAT_SPIBEC_POS);
         }
@@ -397,6 +411,9 @@ void SpiMaster::complete_word(const sc_time& t_end) {
     const std::uint16_t in = exchange_word(sr_word_, sr_mode16_, sr_start_, t_end);
     shifting_ = false;
     ++words_done_;
+    last_word_end_ = t_end;
+    last_word_out_ = sr_word_;
+    last_word_in_ = in;
     if (rx_.size() >= rx_capacity()) {
         // SPIROV: a new word completed while software had not read the previous one; the new
         // word is discarded (DS39927C p.134 / chips.md 4.5, FAMILY; enhanced-mode rule = RX FIFO
@@ -530,6 +547,53 @@ void SpiMaster::set_kernel_steps(bool on) {
     kernel_steps_ = on;
     if (on) schedule();
     else completion_.cancel();
+}
+
+bool SpiMaster::owns_sfr(std::uint16_t address) const {
+    return address == w_.stat || address == w_.buf || address == w_.con1 || address == w_.con2;
+}
+
+std::uint64_t SpiMaster::repeat_loop(const LoopAccess* loop, int n_accesses, const sc_time& period,
+                                     std::uint64_t max_n) {
+    // What each period does here: the write to SPIxBUF starts a word (the module is idle),
+    // the word completes word_time() later (exchange with the target, SPIxIF), the SPIxSTAT
+    // polls see it, the SPIxBUF read takes it. Repeating that n times changes only the
+    // counters and the target, provided the target answers the same (spi_repeatable), the
+    // flag is already set (Intc::raise again changes nothing) and nothing else is buffered.
+    if (shifting_ || frozen_ || !tx_.empty() || !rx_.empty() || enhanced() || sr_mode16_) return 0;
+    if (!enabled() || !con1_->test(CON1_MSTEN) || !clock_running()) return 0;
+    if (!ctx_.intc.flag(w_.irq)) return 0;
+    const LoopAccess* write = nullptr;
+    int buf_reads = 0;
+    for (int i = 0; i < n_accesses; ++i) {
+        const LoopAccess& a = loop[i];
+        if (a.address != w_.stat && a.address != w_.buf) return 0;
+        if (a.write) {
+            if (a.address != w_.buf || a.mask != 0xFFFF || write) return 0;
+            write = &a;
+        } else if (a.address == w_.buf) {
+            if (!write) return 0;  // the word read must be the one written in this period
+            ++buf_reads;
+        }
+    }
+    if (!write || buf_reads != 1) return 0;
+    // The word this period wrote is the last one completed, and it went to the sole target.
+    if (last_word_end_ != write->t + word_time() || last_word_out_ != write->value) return 0;
+    Pins* pins = ctx_.pins;
+    if (!route_.valid || !route_.bus || !route_.mosi_ok || !route_.miso_ok || route_.con1 != con1_->value ||
+        route_.generation != (pins ? pins->routing_generation() : 0))
+        return 0;
+    SpiTarget* target = route_.bus->sole_clean_target();
+    if (!target) return 0;
+    const auto out = static_cast<std::uint8_t>(last_word_out_), in = static_cast<std::uint8_t>(last_word_in_);
+    const std::uint64_t n = target->spi_repeatable(out, in, last_word_end_ + period, period, max_n);
+    if (n == 0) return 0;
+    target->spi_repeat(out, n);
+    route_.bus->count_repeated(n);
+    words_done_ += n;
+    last_word_end_ += sc_time::from_value(period.value() * n);
+    ctx_.intc.raise(w_.irq, last_word_end_);  // already set: no change (checked above)
+    return n;
 }
 
 void SpiMaster::completion_process() { advance(sc_core::sc_time_stamp()); }

@@ -38,7 +38,7 @@ public:
     double sck_hz() const;
     // Duration of one word (8 or 16 SCK periods) at the current setting.
     sc_core::sc_time word_time() const;
-    bool enabled() const;
+    bool enabled() const { return stat_->value & 0x8000; }  // SPIxSTAT.SPIEN (b15)
     // A word is in the shift register (being shifted, or frozen by Sleep / Idle).
     bool busy() const { return shifting_; }
     // Words completed since reset (each MODE16 word counts once).
@@ -57,6 +57,13 @@ public:
     }
     void step(const sc_core::sc_time& t) override { advance(t); }
     void set_kernel_steps(bool on) override;
+    // A polled loop of one word per period (write SPIxBUF, poll SPIxSTAT, read SPIxBUF), e.g.
+    // the SST25 BUSY wait: repeated in one step when the target answers it the same
+    // (SpiTarget::spi_repeatable).
+    bool owns_sfr(std::uint16_t address) const override;
+    bool repeats_loops() const override { return true; }
+    std::uint64_t repeat_loop(const LoopAccess* loop, int n_accesses, const sc_core::sc_time& period,
+                              std::uint64_t max_n) override;
 
     // Hard-wired per module: SFR addresses, IRQs, PPS function codes (spi_master.cpp).
     struct Wiring;
@@ -90,7 +97,16 @@ private:
     void drive_sck_idle(const sc_core::sc_time& t);
     void update_stat();
     void sisel_event(int code, const sc_core::sc_time& t);
-    bool enhanced() const;
+    bool enhanced() const { return con2_->value & 0x0001; }  // SPIxCON2.SPIBEN (b0)
+    double compute_sck_hz() const;
+    // sck_hz() and word_time() for the SPIxCON1 value and Fcy they were computed for.
+    struct ClockCache {
+        bool valid = false;
+        std::uint16_t con1 = 0;
+        double fcy_hz = 0, sck_hz = 0;
+        sc_core::sc_time word;
+    };
+    mutable ClockCache clk_cache_;
     std::size_t tx_capacity() const { return enhanced() ? kFifoDepth : 1; }
     std::size_t rx_capacity() const { return enhanced() ? kFifoDepth : 1; }
 
@@ -130,6 +146,9 @@ private:
     bool frozen_ = false;
     sc_core::sc_time frozen_left_;  // remaining shift time while the clock is stopped
     std::uint64_t words_done_ = 0;
+    // The last word completed: when, what went out (after DISSDO / routing) and what came in.
+    sc_core::sc_time last_word_end_;
+    std::uint16_t last_word_out_ = 0, last_word_in_ = 0;
     PowerMode power_ = PowerMode::run;
 
     TimedEvent completion_;

@@ -101,6 +101,7 @@ Uart::Uart(sc_core::sc_module_name name, Context& ctx, int module)
     SC_METHOD(tx_event);
     sensitive << tx_done_;
     dont_initialize();
+    ctx_.cpu_stepped.push_back(this);
     SC_METHOD(wake_end);
     sensitive << wake_clear_;
     dont_initialize();
@@ -130,8 +131,14 @@ int Uart::rx_isel() const { return (sta_.value & STA_URXISEL) >> U1STA_URXISEL_P
 sc_time Uart::bit_time() const {
     // DS39940D p.190: BRGH = 0: Fcy/(16 (BRG+1)); BRGH = 1: Fcy/(4 (BRG+1)). In Tcy units, so
     // 9615 baud at 4 MHz is exactly 104 us.
-    const double div = (mode_.test(MODE_BRGH) ? 4.0 : 16.0) * (static_cast<double>(brg_.value) + 1.0);
-    return ctx_.clock.tcy() * div;
+    // Asked for every character: computed again only when BRGH, UxBRG or Fosc changed.
+    const bool brgh = mode_.test(MODE_BRGH);
+    if (bit_cache_.valid && bit_cache_.brgh == brgh && bit_cache_.brg == brg_.value &&
+        bit_cache_.fosc_hz == ctx_.clock.fosc_hz)
+        return bit_cache_.bit;
+    const double div = (brgh ? 4.0 : 16.0) * (static_cast<double>(brg_.value) + 1.0);
+    bit_cache_ = {true, brgh, brg_.value, ctx_.clock.fosc_hz, ctx_.clock.tcy() * div};
+    return bit_cache_.bit;
 }
 
 double Uart::baud() const { return 1.0 / bit_time().to_seconds(); }
@@ -302,7 +309,13 @@ void Uart::start_next(const sc_time& t) {
         f.stop_bits = 1;
     }
     tsr_line_ = nullptr;
-    Net* net = ctx_.pins ? ctx_.pins->output_net(pps_tx_) : nullptr;
+    // The PPS output mapping is looked up again only when it changed (it runs per character).
+    const std::uint64_t gen = ctx_.pins ? ctx_.pins->routing_generation() : 0;
+    if (gen == 0 || gen != tx_gen_) {
+        tx_net_ = ctx_.pins ? ctx_.pins->output_net(pps_tx_) : nullptr;
+        tx_gen_ = gen;
+    }
+    Net* net = tx_net_;
     if (!net) {
         report_once(warned_unmapped_, t, "tx-unmapped",
                     fmt::format("{}TX is not mapped to any pin (no RPORx field = {}): what it sends reaches nothing; "
@@ -317,7 +330,7 @@ void Uart::start_next(const sc_time& t) {
     tsr_frame_ = f;
     tsr_busy_ = true;
     tsr_end_ = f.end();
-    notify_at(tx_done_, tsr_end_);
+    if (kernel_steps_) notify_at(tx_done_, tsr_end_);
     if (tsr_line_) tsr_line_->begin(f);
     // UTXISEL 00: a character moved to the TSR; 10: ... and the buffer is now empty.
     const int isel = tx_isel();
@@ -348,6 +361,12 @@ void Uart::sync_tx(const sc_time& t) {
 
 void Uart::tx_event() { sync_tx(sc_core::sc_time_stamp()); }
 
+void Uart::set_kernel_steps(bool on) {
+    kernel_steps_ = on;
+    if (on && tsr_busy_) notify_at(tx_done_, tsr_end_);
+    else tx_done_.cancel();
+}
+
 void Uart::tx_reset() {
     tx_fifo_.clear();
     tsr_busy_ = false;
@@ -368,6 +387,11 @@ void Uart::drive_idle(const sc_time& t) {
 // Receiver
 
 void Uart::bind_rx() {
+    // Asked at every UART register access: the PPS input mapping is read again only when it
+    // changed (Pins::routing_generation).
+    const std::uint64_t gen = ctx_.pins ? ctx_.pins->routing_generation() : 0;
+    if (gen != 0 && gen == rx_gen_) return;
+    rx_gen_ = gen;
     Net* n = ctx_.pins ? ctx_.pins->input_net(module_ == 1 ? PpsInput::U1RX : PpsInput::U2RX) : nullptr;
     if (n == rx_net_) return;
     if (rx_line_) rx_line_->remove_receiver(this);

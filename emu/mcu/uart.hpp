@@ -61,13 +61,26 @@
 
 namespace emu::mcu {
 
-class Uart : public sc_core::sc_module, public Peripheral, public emu::UartReceiver {
+class Uart : public sc_core::sc_module, public Peripheral, public CpuStepped, public emu::UartReceiver {
 public:
     SC_HAS_PROCESS(Uart);
     Uart(sc_core::sc_module_name name, Context& ctx, int module /*1 or 2*/);
 
     void reset(const sc_core::sc_time& t) override;
     void power_changed(PowerMode m, const sc_core::sc_time& t) override;
+
+    // CpuStepped: the frame in the TSR ends at tsr_end_, fixed by the bit time when it starts
+    // (DS39940D p.190); its delivery (SP3232, the PC) is a synchronous call stamped with the
+    // frame's own times, so the CPU can end it at an instruction boundary instead of a kernel
+    // event: a busy-polled transmission (UTXBF) no longer costs a kernel round trip per
+    // character.
+    sc_core::sc_time next_step() const override { return tsr_busy_ ? tsr_end_ : kNoStep; }
+    void step(const sc_core::sc_time& t) override { sync_tx(t); }
+    void set_kernel_steps(bool on) override;
+    bool owns_sfr(std::uint16_t address) const override {
+        return address == mode_.spec.address || address == sta_.spec.address || address == txreg_.spec.address ||
+               address == rxreg_.spec.address || address == brg_.spec.address;
+    }
 
     // emu::UartReceiver: a frame on the UxRX net.
     void uart_frame(const emu::UartFrame& f) override;
@@ -135,11 +148,25 @@ private:
     sc_core::sc_time tsr_end_;
     emu::UartLine* tsr_line_ = nullptr;  // where the frame in the TSR goes (nullptr: nowhere)
     TimedEvent tx_done_;
+    bool kernel_steps_ = true;  // see CpuStepped: false while the CPU steps the transmitter
     void wake_end();
     bool warned_unmapped_ = false, warned_no_listener_ = false, warned_isel11_ = false;
     int drive_state_ = -1;  // last peripheral_drive: -1 none, 0 low, 1 high
 
+    struct BitCache {  // bit_time() for the settings it was computed with
+        bool valid = false;
+        bool brgh = false;
+        std::uint16_t brg = 0;
+        double fosc_hz = 0;
+        sc_core::sc_time bit;
+    };
+    mutable BitCache bit_cache_;
+    // Where UxTX goes, as of Pins::routing_generation() tx_gen_ (0: not looked up yet).
+    std::uint64_t tx_gen_ = 0;
+    emu::Net* tx_net_ = nullptr;
+
     // RX
+    std::uint64_t rx_gen_ = 0;  // Pins::routing_generation() when bind_rx last looked
     emu::Net* rx_net_ = nullptr;
     emu::UartLine* rx_line_ = nullptr;
     std::deque<RxChar> rx_fifo_;

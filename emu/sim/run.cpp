@@ -116,6 +116,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     auto m = std::make_unique<mcu::Pic24fj64gb004>("mcu", diag, trace, clock, spec.firmware_path);
     const sc_time end(spec.duration_s, SC_SEC);
     m->ctx.horizon = end;
+    m->cpu.set_ends_on_kernel_event(true);  // RunControl below stops the run with sc_stop at an event
 
     // The board, and what only it can say (summary sections, extra files).
     std::unique_ptr<BoardSession> board;
@@ -225,6 +226,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
                 {"speed_x", wall_s > 0 ? t_end.to_seconds() / wall_s : 0.0},
                 {"fast_forwards", cs.fast_forwards},
                 {"kernel_syncs", cs.syncs},
+                {"loop_periods_skipped", m->cpu.loops_skipped()},  // docs/performance.md, issue #12
                 {"pc_wall_time_s", pc_wall_s}};
     {
         std::ofstream f(staging_dir + "/summary.json");

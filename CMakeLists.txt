@@ -31,6 +31,7 @@ find_package(ZLIB REQUIRED)  # data/broad/*.cols.gz (tools/host/broad_columns.cp
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
 
 include(cmake/EmuFirmware.cmake)
+include(cmake/EmuPch.cmake)
 
 add_subdirectory(firmware)
 add_subdirectory(models)

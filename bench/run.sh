@@ -1,42 +1,122 @@
 #!/usr/bin/env bash
-# Runs the benchmarks and prints simulated seconds per wall second against the targets
-# (docs/performance.md), then `emu fuse` throughput and the filters' own throughput.
-# Usage: bench/run.sh [build dir, default build/release]
-# or: cmake --build --preset release --target bench
-# Each benchmark runs BENCH_RUNS times (default 5); the best run counts.
+# Runs the benchmarks against the targets of issue #12 (docs/performance.md): emulation speed
+# from timing.json, whole-command wall time and peak RSS of `emu run`, each the best of
+# BENCH_RUNS runs (default 5); then `emu fuse` throughput and the filters' own throughput.
+#
+# Usage: bench/run.sh [--long] [--emu-only] [build dir, default build/release]
+#   --long      also full_flash and night_sleep (minutes each today)
+#   --emu-only  skip the filter throughput sections
+# or: cmake --build --preset release --target bench   (bench_long: with --long)
+#
+# A speed target on this shared machine is a ratio: before each benchmark the reference
+# workload (bench/reference.cpp, ~0.1 s) is timed, best of 5, and the benchmark's figures are
+# scaled by ref_now / BENCH_REF_CAL_S, the reference's time on the machine the targets are
+# calibrated on (docs/performance.md). A loaded machine slows both alike and fails nothing.
+# Peak RSS is not scaled. Exit 1 if a target is missed, 2 on bad usage or a run that failed.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
+long=0 emu_only=0
+while [[ $# -gt 0 && $1 == --* ]]; do
+  case $1 in
+    --long) long=1 ;;
+    --emu-only) emu_only=1 ;;
+    *) echo "bench/run.sh: unknown option '$1' (options: --long, --emu-only)" >&2; exit 2 ;;
+  esac
+  shift
+done
 build=${1:-$here/../build/release}
 emu=$build/bin/emu
+reference=$build/bin/emu_bench_reference
+measure=$build/bin/emu_bench_measure
+for b in "$emu" "$reference" "$measure"; do
+  [[ -x $b ]] || { echo "bench/run.sh: $b not built (cmake --build --preset release --target bench)" >&2; exit 2; }
+done
+runs=${BENCH_RUNS:-5}
+# The reference's best-of-5 time on the 2-core Debian 12 VM, as calibrated in docs/performance.md.
+ref_cal_s=${BENCH_REF_CAL_S:-0.100}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 fail=0
-runs=${BENCH_RUNS:-5}
-printf '%-12s %12s %10s %14s %10s  %s\n' benchmark simulated_s wall_s sim_s/wall_s target result
-for spec in "sleep_1h 20000" "busy_uart 2000" "walk_imu 0"; do
-  read -r name target <<< "$spec"
-  # Best of $runs: this machine is a shared VM whose speed varies between runs by up to 2x;
-  # the fastest run is the one least disturbed by others.
-  wall= speed=0
+
+json_number() {  # json_number FILE KEY: the first "KEY": number in FILE
+  grep -o "\"$2\": *[0-9.e+-]*" "$1" | head -1 | grep -o '[0-9.e+-]*$'
+}
+ge() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a >= b) }'; }
+
+echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg) ($(nproc) cores); reference calibrated at ${ref_cal_s} s"
+printf '%-11s %9s %4s %7s %6s %9s %9s %9s %8s %7s  %s\n' benchmark simulated runs ref_s scale emu_s speed_x whole_s rss_MB pc_s \
+  "scaled to calibration: target -> result"
+
+# bench NAME SPEED_X WHOLE_S RSS_MB [emu run options]: 0 = not a target (tracked).
+bench() {
+  local name=$1 speed_target=$2 whole_target=$3 rss_target=$4
+  shift 4
+  local ref_s scale best_speed=0 best_emu= best_whole=1e300 max_rss=0 pc_s= sim n=0
+  ref_s=$("$reference" 5 | cut -d' ' -f1)
+  scale=$(awk -v r="$ref_s" -v c="$ref_cal_s" 'BEGIN { printf "%.3f", r / c }')
   for ((i = 0; i < runs; ++i)); do
-    "$emu" run "$here/$name.yaml" --out "$out/$name" -q > /dev/null
-    # timing.json: {"wall_time_s": W, "speed_x": X, ...}; summary.json: "sim_time_s": S
-    w=$(grep -o '"wall_time_s": *[0-9.e+-]*' "$out/$name/timing.json" | grep -o '[0-9.e+-]*$')
-    x=$(grep -o '"speed_x": *[0-9.e+-]*' "$out/$name/timing.json" | grep -o '[0-9.e+-]*$')
-    if awk -v a="$x" -v b="$speed" 'BEGIN { exit !(a > b) }'; then wall=$w speed=$x; fi
+    rm -rf "$out/$name"
+    "$measure" "$out/m.txt" "$emu" run "$here/$name.yaml" --out "$out/$name" -q "$@" > /dev/null
+    read -r whole _ _ rss rc < "$out/m.txt"
+    if ((rc >= 2)); then echo "bench/run.sh: emu run $name.yaml exited $rc" >&2; exit 2; fi
+    n=$((n + 1))
+    local x w
+    x=$(json_number "$out/$name/timing.json" speed_x)
+    w=$(json_number "$out/$name/timing.json" wall_time_s)
+    if awk -v a="$x" -v b="$best_speed" 'BEGIN { exit !(a > b) }'; then best_speed=$x best_emu=$w; fi
+    if awk -v a="$whole" -v b="$best_whole" 'BEGIN { exit !(a < b) }'; then
+      best_whole=$whole pc_s=$(json_number "$out/$name/timing.json" pc_wall_time_s)
+    fi
+    if awk -v a="$rss" -v b="$max_rss" 'BEGIN { exit !(a > b) }'; then max_rss=$rss; fi
+    # A run 3x over its whole-command target (scaled) cannot become a pass by repeating it:
+    # stop there rather than spend minutes on four more.
+    if [[ $whole_target != 0 ]] && awk -v w="$whole" -v s="$scale" -v t="$whole_target" 'BEGIN { exit !(w / s > 3 * t) }'; then
+      break
+    fi
   done
-  sim=$(grep -o '"sim_time_s": *[0-9.e+-]*' "$out/$name/summary.json" | grep -o '[0-9.e+-]*$')
-  result=ok
-  if ! awk -v s="$speed" -v t="$target" 'BEGIN { exit !(s >= t) }'; then result=BELOW; fail=1; fi
-  shown=">=$target"
-  if [[ $target == 0 ]]; then shown="(tracked)"; fi
-  printf '%-12s %12.1f %10.3f %14.0f %10s  %s\n' "$name" "$sim" "$wall" "$speed" "$shown" "$result"
-done
+  sim=$(json_number "$out/$name/summary.json" sim_time_s)
+  local verdict="" result=ok
+  if [[ $speed_target != 0 ]]; then
+    local scaled
+    scaled=$(awk -v x="$best_speed" -v s="$scale" 'BEGIN { printf "%.0f", x * s }')
+    if ge "$scaled" "$speed_target"; then verdict+="speed ${scaled}x >= ${speed_target}x ok; "
+    else verdict+="speed ${scaled}x < ${speed_target}x BELOW; "; result=BELOW; fi
+  fi
+  if [[ $whole_target != 0 ]]; then
+    local scaled
+    scaled=$(awk -v w="$best_whole" -v s="$scale" 'BEGIN { printf "%.3f", w / s }')
+    if ge "$whole_target" "$scaled"; then verdict+="whole ${scaled} s <= ${whole_target} s ok; "
+    else verdict+="whole ${scaled} s > ${whole_target} s OVER; "; result=BELOW; fi
+  fi
+  if [[ $rss_target != 0 ]]; then
+    if ge "$rss_target" "$max_rss"; then verdict+="RSS ${max_rss} MB <= ${rss_target} MB ok"
+    else verdict+="RSS ${max_rss} MB > ${rss_target} MB OVER"; result=BELOW; fi
+  fi
+  [[ -n $verdict ]] || verdict="(tracked)"
+  [[ $result == ok ]] || fail=1
+  printf '%-11s %8.0fs %4d %7.4f %6.2f %9.3f %9.0f %9.3f %8.1f %7.3f  %s\n' "$name" "$sim" "$n" "$ref_s" "$scale" "$best_emu" \
+    "$best_speed" "$best_whole" "$max_rss" "${pc_s:-0}" "$verdict"
+}
+
+bench sleep_1h 20000 0 0
+bench busy_uart 20000 0 0
+bench walk_imu 3000 0.1 0
+# The fixed cost of a run (issue #12): walk cut to 1 s, so that what is left is start-up,
+# firmware load, elaboration, writing the files and the PC side's set-up.
+bench walk_imu 0 0 0 --set duration_s=1 --set 'expect.inclination_beats=[]' > "$out/startup.txt"
+sed 's/^walk_imu   /walk_1s    /' "$out/startup.txt"
+if ((long)); then
+  bench full_flash 0 5 200
+  bench night_sleep 0 10 200
+fi
+echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)"
+((emu_only)) && exit $fail
 
 # The PC side: `emu fuse` throughput per filter, samples per second on one core (filter only,
 # not the CSV text), on 10 minutes of walk_imu's decoded data repeated ten times (360 000
 # rows at 100 Hz). Target: 200 000 samples/s, 2000x real time for 100 Hz data, so the EKF is
-# never the slow part of a run (the emulator runs the logger at a few hundred x).
+# never the slow part of a run.
+"$emu" run "$here/walk_imu.yaml" --out "$out/walk_imu" -q > /dev/null || true
 imu=$out/long_imu.csv
 awk -F, 'NR == 1 { print; next } { rows[++n] = $0 } END {
   for (r = 0; r < 60; ++r) for (i = 1; i <= n; ++i) { split(rows[i], c, ","); c[1] += r * 60.0;

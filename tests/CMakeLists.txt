@@ -10,6 +10,7 @@ list(FILTER EMU_TEST_SOURCES EXCLUDE REGEX "/tests/conformance/")
 add_executable(emu_tests ${EMU_TEST_SOURCES})
 target_include_directories(emu_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(emu_tests PRIVATE emu_sim doctest::doctest)
+emu_precompile_headers(emu_tests systemc Eigen/Geometry nlohmann/json.hpp fmt/format.h)
 target_compile_definitions(emu_tests PRIVATE
   EMU_FIRMWARE_DIR="${EMU_FIRMWARE_OUTPUT_DIRECTORY}"
   EMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -25,6 +26,7 @@ doctest_discover_tests(emu_tests
 file(GLOB_RECURSE EMU_HOST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/*.cpp)
 add_executable(emu_host_tests ${EMU_HOST_TEST_SOURCES})
 target_include_directories(emu_host_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+emu_precompile_headers(emu_host_tests Eigen/Dense nlohmann/json.hpp fmt/format.h)
 target_link_libraries(emu_host_tests PRIVATE emu_host doctest::doctest ZLIB::ZLIB)  # zlib: test_broad writes .cols.gz
 target_compile_definitions(emu_host_tests PRIVATE
   EMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -4,11 +4,13 @@ file(GLOB_RECURSE EMU_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 add_library(emu_host STATIC ${EMU_HOST_SOURCES})
 target_include_directories(emu_host PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(emu_host PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
+emu_precompile_headers(emu_host Eigen/Dense nlohmann/json.hpp fmt/format.h)
 
 file(GLOB EMU_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/emu/*.cpp)
 add_executable(emu ${EMU_CLI_SOURCES})
 target_include_directories(emu PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(emu PRIVATE emu_sim emu_host yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json)
+emu_precompile_headers(emu CLI/CLI.hpp Eigen/Geometry nlohmann/json.hpp fmt/format.h)
 # The shipped BROAD trials (data/broad), found from the binary's place or, failing that, here.
 target_compile_definitions(emu PRIVATE EMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(emu emu_firmware_all)

@@ -7,6 +7,7 @@ add_executable(emu_conformance_tests ${PROJECT_SOURCE_DIR}/tests/main.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/mcu_harness.cpp ${EMU_CONFORMANCE_SOURCES})
 target_include_directories(emu_conformance_tests PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(emu_conformance_tests PRIVATE emu_sim doctest::doctest)
+emu_precompile_headers(emu_conformance_tests systemc fmt/format.h)
 doctest_discover_tests(emu_conformance_tests TEST_PREFIX "conformance/"
   PROPERTIES ENVIRONMENT "SYSC_DISABLE_COPYRIGHT_MESSAGE=1"
   ADD_LABELS 1)

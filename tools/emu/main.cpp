@@ -1,18 +1,17 @@
 // emu: the command line. `emu run SCENARIO` runs firmware on the emulated board and writes
 // the output files; see `emu --help` and docs/.
 #include <cstdlib>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <systemc>
 
+#include "cmd_check.hpp"
 #include "host_commands.hpp"
 #include "scenario.hpp"
 #include "emu/sim/run.hpp"
@@ -160,61 +159,6 @@ int run_command(const std::string& scenario_path, std::string out, const std::st
     return r.ok ? 0 : 1;
 }
 
-// `emu check A.yaml B.yaml ...`: runs each scenario in its own process (SystemC elaborates once
-// per process) and reports its checks; exit 1 if any check fails, 2 on bad input.
-int check_command(const std::vector<std::string>& scenarios, const std::vector<std::string>& sets) {
-    char exe[4096];
-    const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n <= 0) {
-        std::fprintf(stderr, "emu check: cannot find the emu binary\n");
-        return 2;
-    }
-    exe[n] = 0;
-    int worst = 0;
-    for (const auto& sc : scenarios) {
-        const std::string out = fmt::format("{}/emu-check-{}-{}", fs::temp_directory_path().string(), getpid(),
-                                            fs::path(sc).stem().string());
-        std::string cmd = fmt::format("'{}' run '{}' -q --out '{}'", exe, sc, out);
-        for (const auto& set : sets) cmd += fmt::format(" --set '{}'", set);
-        cmd += " > /dev/null";
-        const int status = std::system(cmd.c_str());
-        const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : 2;
-        if (rc == 2) {
-            std::printf("ERROR %s: the scenario did not run (see the message above)\n", sc.c_str());
-            worst = 2;
-            continue;
-        }
-        std::ifstream f(out + "/summary.json");
-        nlohmann::ordered_json s;
-        try {
-            f >> s;
-        } catch (const std::exception&) {
-            std::printf("ERROR %s: no summary.json\n", sc.c_str());
-            worst = 2;
-            continue;
-        }
-        int failed = 0, total = 0;
-        std::string why;
-        for (const auto& [name, c] : s["checks"].items()) {
-            ++total;
-            if (c["pass"].get<bool>()) continue;
-            ++failed;
-            why += fmt::format("\n    {}: {}{}", name, c["why"].get<std::string>(),
-                               c.contains("first_t_s") ? fmt::format(" (first at t={:.6f} s)", c["first_t_s"].get<double>()) : "");
-        }
-        const bool ok = s["ok"].get<bool>();
-        if (ok)
-            std::printf("PASS  %s (%d check%s)\n", sc.c_str(), total, total == 1 ? "" : "s");
-        else
-            std::printf("FAIL  %s: %d of %d checks failed%s%s\n", sc.c_str(), failed, total,
-                        failed == 0 ? " (the run itself found errors: see its summary.json)" : "", why.c_str());
-        if (!ok && worst == 0) worst = 1;
-        std::error_code ec;
-        fs::remove_all(out, ec);
-    }
-    return worst;
-}
-
 }  // namespace
 
 int sc_main(int argc, char** argv) {
@@ -248,11 +192,7 @@ int sc_main(int argc, char** argv) {
                                     "samples per tick, FIFO/ISR timeline with --trace perfetto, motion): docs/plots.md");
     run->footer("Example: emu run scenarios/walk.yaml --out out/walk --trace vcd");
 
-    std::vector<std::string> check_scenarios, check_sets;
-    auto* check = app.add_subcommand("check", "Run scenarios and report their expect: checks (exit 1 if any fails).");
-    check->add_option("scenarios", check_scenarios, "Scenario files, e.g. scenarios/*.yaml")->required();
-    check->add_option("--set", check_sets, "Override a key in every scenario, e.g. --set duration_s=10");
-    check->footer("Checks and their meaning: docs/checks.md. Example: emu check scenarios/*.yaml --set duration_s=5");
+    const emu::cli::HostCommand check = emu::cli::add_check_command(app);
 
     const std::vector<emu::cli::HostCommand> host = {
         emu::cli::add_decode_command(app), emu::cli::add_calibrate_command(app), emu::cli::add_fuse_command(app),
@@ -266,7 +206,7 @@ int sc_main(int argc, char** argv) {
         return rc == 0 ? 0 : 2;
     }
     if (*run) return run_command(scenario, out, firmware, traces, sets, quiet, plots);
-    if (*check) return check_command(check_scenarios, check_sets);
+    if (*check.sub) return check.run();
     for (const auto& h : host)
         if (*h.sub) return h.run();
     return 2;

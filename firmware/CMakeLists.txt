@@ -1,10 +1,16 @@
 # Firmware modules built for the host. Each is a .so in <build>/bin/firmware/ that `emu run`
-# loads by name (scenario key `firmware:`) or by path (--firmware).
+# loads by name (scenario key `firmware:`) or by path (--firmware). emu_firmware: what the
+# shipped scenarios, the benchmarks and `emu results` run (built with emu, README line 1);
+# emu_firmware_tests: the tests' own firmware (tests/firmware, logger_test_*), built with the
+# tests; emu_firmware_all: both.
+add_custom_target(emu_firmware)
+add_custom_target(emu_firmware_tests)
 add_custom_target(emu_firmware_all)
+add_dependencies(emu_firmware_all emu_firmware emu_firmware_tests)
 
 set(EMU_SELFTEST_SOURCES selftest/selftest.c drivers/i2c2.c drivers/timer1.c drivers/board_pps.c drivers/uart1.c drivers/spi1.c)
 emu_add_firmware(selftest SOURCES ${EMU_SELFTEST_SOURCES} INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/drivers)
-add_dependencies(emu_firmware_all selftest)
+add_dependencies(emu_firmware selftest)
 
 # Firmware used only by tests lives beside its test (tests/firmware/).
 file(GLOB EMU_TEST_FIRMWARE CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/firmware/*.c)
@@ -13,13 +19,13 @@ file(GLOB EMU_FIRMWARE_DRIVERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/firmware/
 foreach(src ${EMU_TEST_FIRMWARE})
   get_filename_component(fw ${src} NAME_WE)
   emu_add_firmware(${fw} SOURCES ${src} ${EMU_FIRMWARE_DRIVERS} INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/firmware/drivers)
-  add_dependencies(emu_firmware_all ${fw})
+  add_dependencies(emu_firmware_tests ${fw})
 endforeach()
 
 # The polling benchmark (bench/): the self-test busy-polling a 100 kB UART transmit.
 emu_add_firmware(selftest_busy_uart SOURCES ${EMU_SELFTEST_SOURCES} INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/drivers
                  DEFINITIONS SELFTEST_BUSY_UART_BYTES=100000)
-add_dependencies(emu_firmware_all selftest_busy_uart)
+add_dependencies(emu_firmware selftest_busy_uart)
 
 # sampler: the logger's acquisition half (both FIFOs every 0.1 s), for scenarios until issue #5.
 emu_add_firmware(sampler SOURCES sampler/sampler.c drivers/i2c2.c drivers/timer1.c INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/drivers)
@@ -27,7 +33,7 @@ emu_add_firmware(sampler_aux SOURCES sampler/sampler.c drivers/i2c2.c drivers/ti
                  DEFINITIONS SAMPLER_ACCEL_ON_AUX=1)
 emu_add_firmware(sampler_slow SOURCES sampler/sampler.c drivers/i2c2.c drivers/timer1.c
                  INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/drivers DEFINITIONS SAMPLER_TICK_PR1=16383)
-add_dependencies(emu_firmware_all sampler sampler_aux sampler_slow)
+add_dependencies(emu_firmware sampler sampler_aux sampler_slow)
 
 # logger: the seed's logger (chapter 4, issue #5); formats in docs/formats.md. Variants: the
 # seed's ways (erase at start, one page program per sample), the aux jumper, and test builds.
@@ -54,6 +60,6 @@ emu_add_firmware(logger_test_spi_mode1 SOURCES ${EMU_LOGGER_SOURCES} INCLUDE_DIR
                  DEFINITIONS SPI1_CON1_MODE=0)
 emu_add_firmware(logger_test_sa0_low SOURCES ${EMU_LOGGER_SOURCES} INCLUDE_DIRS ${EMU_LOGGER_INCLUDES}
                  DEFINITIONS MMA_ADDR=0x1Cu)
-add_dependencies(emu_firmware_all logger logger_aux logger_seed_erase logger_seed_page logger_seed logger_test_reset
-                 logger_test_reset_seed_erase logger_test_small logger_test_overlap logger_test_protected
-                 logger_test_spi_mode1 logger_test_sa0_low)
+add_dependencies(emu_firmware logger logger_aux logger_seed_erase logger_seed_page logger_seed)
+add_dependencies(emu_firmware_tests logger_test_reset logger_test_reset_seed_erase logger_test_small logger_test_overlap
+                 logger_test_protected logger_test_spi_mode1 logger_test_sa0_low)

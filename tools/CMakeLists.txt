@@ -13,7 +13,7 @@ target_link_libraries(emu PRIVATE emu_sim emu_host yaml-cpp CLI11::CLI11 nlohman
 emu_precompile_headers(emu CLI/CLI.hpp Eigen/Geometry nlohmann/json.hpp fmt/format.h)
 # The shipped BROAD trials (data/broad), found from the binary's place or, failing that, here.
 target_compile_definitions(emu PRIVATE EMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(emu emu_firmware_all)
+add_dependencies(emu emu_firmware)
 
 # docs/results.md and scenarios/calibration/seed_board.json, measured anew (about a minute):
 # cmake --build --preset release --target results

@@ -174,7 +174,7 @@ HostCommand add_check_command(CLI::App& app) {
     sub->add_option("-j,--jobs", o->jobs,
                     "Scenarios run at once, each in its own process (default: every core, here " +
                         std::to_string(o->jobs) + "); the output is the same for any -j")
-        ->check(CLI::PositiveNumber);
+        ->check(CLI::Range(1u, 4096u));
     sub->footer("Checks and their meaning: docs/checks.md. Example: emu check scenarios/*.yaml --set duration_s=5 -j 2");
     return {sub, [o] { return run_check(*o); }};
 }

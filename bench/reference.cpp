@@ -6,7 +6,10 @@
 // CPU's decode), and a little double arithmetic (the chip models and the PC side's filters).
 //
 // Usage: emu_bench_reference [PASSES, default 5]
-// Prints the best pass in seconds, then the checksum (the same on every machine and every pass).
+// Prints the best pass's wall time in seconds, the best pass's CPU time (what the wall time would
+// be with the machine to itself), then the checksum (the same on every machine and every pass).
+#include <time.h>
+
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -60,14 +63,22 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "emu_bench_reference: PASSES must be a positive integer, got '%s'\n", argv[1]);
         return 2;
     }
-    double best_s = 1e300;
+    const auto cpu_s = [] {
+        timespec ts{};
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+        return static_cast<double>(ts.tv_sec) + ts.tv_nsec * 1e-9;
+    };
+    double best_s = 1e300, best_cpu_s = 1e300;
     std::uint64_t check = 0;
     for (int i = 0; i < passes; ++i) {
         const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = cpu_s();
         check = workload();
+        const double c = cpu_s() - c0;
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (s < best_s) best_s = s;
+        if (c < best_cpu_s) best_cpu_s = c;
     }
-    std::printf("%.6f %llu\n", best_s, static_cast<unsigned long long>(check));
+    std::printf("%.6f %.6f %llu\n", best_s, best_cpu_s, static_cast<unsigned long long>(check));
     return 0;
 }

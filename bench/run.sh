@@ -32,8 +32,9 @@ for b in "$emu" "$reference" "$measure"; do
   [[ -x $b ]] || { echo "bench/run.sh: $b not built (cmake --build --preset release --target bench)" >&2; exit 2; }
 done
 runs=${BENCH_RUNS:-5}
-# The reference's best-of-5 time on the 2-core Debian 12 VM, as calibrated in docs/performance.md.
-ref_cal_s=${BENCH_REF_CAL_S:-0.100}
+# The reference's time on the 2-core Debian 12 VM with the machine to itself (its CPU time per
+# pass, 0.086 s, measured 2026-12-23: docs/performance.md).
+ref_cal_s=${BENCH_REF_CAL_S:-0.086}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 fail=0
@@ -44,20 +45,20 @@ json_number() {  # json_number FILE KEY: the first "KEY": number in FILE
 ge() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a >= b) }'; }
 
 echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg) ($(nproc) cores); reference calibrated at ${ref_cal_s} s"
-printf '%-11s %9s %4s %7s %6s %9s %9s %9s %8s %7s  %s\n' benchmark simulated runs ref_s scale emu_s speed_x whole_s rss_MB pc_s \
+printf '%-11s %9s %4s %7s %6s %9s %9s %9s %7s %8s %7s  %s\n' benchmark simulated runs ref_s scale emu_s speed_x whole_s cpu_s rss_MB pc_s \
   "scaled to calibration: target -> result"
 
 # bench NAME SPEED_X WHOLE_S RSS_MB [emu run options]: 0 = not a target (tracked).
 bench() {
   local name=$1 speed_target=$2 whole_target=$3 rss_target=$4
   shift 4
-  local ref_s scale best_speed=0 best_emu= best_whole=1e300 max_rss=0 pc_s= sim n=0
-  ref_s=$("$reference" 5 | cut -d' ' -f1)
+  local whole user sys rss rc ref_s scale best_speed=0 best_emu= best_whole=1e300 best_cpu=1e300 max_rss=0 pc_s= sim n=0
+  ref_s=$("$reference" 5 | cut -d' ' -f1)  # best pass, wall time
   scale=$(awk -v r="$ref_s" -v c="$ref_cal_s" 'BEGIN { printf "%.3f", r / c }')
   for ((i = 0; i < runs; ++i)); do
     rm -rf "$out/$name"
     "$measure" "$out/m.txt" "$emu" run "$here/$name.yaml" --out "$out/$name" -q "$@" > /dev/null
-    read -r whole _ _ rss rc < "$out/m.txt"
+    read -r whole user sys rss rc < "$out/m.txt"
     if ((rc >= 2)); then echo "bench/run.sh: emu run $name.yaml exited $rc" >&2; exit 2; fi
     n=$((n + 1))
     local x w
@@ -68,9 +69,10 @@ bench() {
       best_whole=$whole pc_s=$(json_number "$out/$name/timing.json" pc_wall_time_s)
     fi
     if awk -v a="$rss" -v b="$max_rss" 'BEGIN { exit !(a > b) }'; then max_rss=$rss; fi
-    # A run 3x over its whole-command target (scaled) cannot become a pass by repeating it:
-    # stop there rather than spend minutes on four more.
-    if [[ $whole_target != 0 ]] && awk -v w="$whole" -v s="$scale" -v t="$whole_target" 'BEGIN { exit !(w / s > 3 * t) }'; then
+    best_cpu=$(awk -v u="$user" -v s="$sys" -v b="$best_cpu" 'BEGIN { c = u + s; print (c < b ? c : b) }')
+    # A run of over 10 s that is 3x over its whole-command target (scaled) cannot become a pass
+    # by repeating it: stop there rather than spend minutes on four more.
+    if [[ $whole_target != 0 ]] && awk -v w="$whole" -v s="$scale" -v t="$whole_target" 'BEGIN { exit !(w > 10 && w / s > 3 * t) }'; then
       break
     fi
   done
@@ -92,10 +94,11 @@ bench() {
     if ge "$rss_target" "$max_rss"; then verdict+="RSS ${max_rss} MB <= ${rss_target} MB ok"
     else verdict+="RSS ${max_rss} MB > ${rss_target} MB OVER"; result=BELOW; fi
   fi
+  verdict=${verdict%; }
   [[ -n $verdict ]] || verdict="(tracked)"
   [[ $result == ok ]] || fail=1
-  printf '%-11s %8.0fs %4d %7.4f %6.2f %9.3f %9.0f %9.3f %8.1f %7.3f  %s\n' "$name" "$sim" "$n" "$ref_s" "$scale" "$best_emu" \
-    "$best_speed" "$best_whole" "$max_rss" "${pc_s:-0}" "$verdict"
+  printf '%-11s %8.0fs %4d %7.4f %6.2f %9.3f %9.0f %9.3f %7.3f %8.1f %7.3f  %s\n' "$name" "$sim" "$n" "$ref_s" "$scale" \
+    "$best_emu" "$best_speed" "$best_whole" "$best_cpu" "$max_rss" "${pc_s:-0}" "$verdict"
 }
 
 bench sleep_1h 20000 0 0

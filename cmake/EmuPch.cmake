@@ -17,3 +17,12 @@ function(emu_precompile_headers target)
   endforeach()
   target_precompile_headers(${target} PRIVATE ${headers})
 endfunction()
+
+# ccache caches a compile that uses a PCH only with this sloppiness (ccache manual, "Precompiled
+# headers"); without it every C++ compile of a ccache build would miss. Safe here: no source
+# uses __DATE__ or __TIME__, and the PCHs hold only third-party headers.
+if(EMU_PRECOMPILED_HEADERS AND CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache" AND
+   NOT CMAKE_CXX_COMPILER_LAUNCHER MATCHES "CCACHE_SLOPPINESS")
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=pch_defines,time_macros
+      ${CMAKE_CXX_COMPILER_LAUNCHER})
+endif()

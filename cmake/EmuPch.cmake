@@ -20,9 +20,11 @@ endfunction()
 
 # ccache caches a compile that uses a PCH only with this sloppiness (ccache manual, "Precompiled
 # headers"); without it every C++ compile of a ccache build would miss. Safe here: no source
-# uses __DATE__ or __TIME__, and the PCHs hold only third-party headers.
+# uses __DATE__ or __TIME__, and the PCHs hold only third-party headers. Left alone when the
+# environment already sets both (export CCACHE_SLOPPINESS=pch_defines,time_macros).
 if(EMU_PRECOMPILED_HEADERS AND CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache" AND
-   NOT CMAKE_CXX_COMPILER_LAUNCHER MATCHES "CCACHE_SLOPPINESS")
+   NOT CMAKE_CXX_COMPILER_LAUNCHER MATCHES "CCACHE_SLOPPINESS" AND
+   NOT ("$ENV{CCACHE_SLOPPINESS}" MATCHES "pch_defines" AND "$ENV{CCACHE_SLOPPINESS}" MATCHES "time_macros"))
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=pch_defines,time_macros
       ${CMAKE_CXX_COMPILER_LAUNCHER})
 endif()

@@ -87,5 +87,5 @@ TEST_CASE("check: -j 2 prints the same lines, messages and exit code as -j 1, in
 TEST_CASE("check: -j 0 is bad input") {
     const Out r = check(std::string(EMU_SOURCE_DIR) + "/scenarios/walk.yaml -j 0");
     CHECK(r.exit_code == 2);
-    CHECK(r.err.find("--jobs: Value 0 not in range [1 - 4096]") != std::string::npos);
+    CHECK(r.err.find("--jobs: Value 0 not in range 1 to 4096") != std::string::npos);
 }

@@ -8,10 +8,10 @@
 #   --emu-only  skip the filter throughput sections
 # or: cmake --build --preset release --target bench   (bench_long: with --long)
 #
-# A speed target on this shared machine is a ratio: before each benchmark the reference
-# workload (bench/reference.cpp, ~0.1 s) is timed, best of 5, and the benchmark's figures are
-# scaled by ref_now / BENCH_REF_CAL_S, the reference's time on the machine the targets are
-# calibrated on (docs/performance.md). A loaded machine slows both alike and fails nothing.
+# A speed target on this shared machine is a ratio: around each run the reference workload
+# (bench/reference.cpp, ~0.09 s) is timed, one pass before and one after, and the run's figures
+# are scaled by their mean / BENCH_REF_CAL_S, the reference's time on the machine the targets
+# are calibrated on (docs/performance.md). A loaded machine slows both alike and fails nothing.
 # Peak RSS is not scaled. Exit 1 if a target is missed, 2 on bad usage or a run that failed.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -43,27 +43,38 @@ json_number() {  # json_number FILE KEY: the first "KEY": number in FILE
   grep -o "\"$2\": *[0-9.e+-]*" "$1" | head -1 | grep -o '[0-9.e+-]*$'
 }
 ge() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a >= b) }'; }
+median() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2) }'; }
 
 echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg) ($(nproc) cores); reference calibrated at ${ref_cal_s} s"
-printf '%-11s %9s %4s %7s %6s %9s %9s %9s %7s %8s %7s  %s\n' benchmark simulated runs ref_s scale emu_s speed_x whole_s cpu_s rss_MB pc_s \
-  "scaled to calibration: target -> result"
+printf '%-11s %9s %4s %6s %9s %9s %9s %7s %7s %7s %8s  %s\n' benchmark simulated runs scale emu_s speed_x whole_s pc_s \
+  cpu_s cpu_x rss_MB "median of the runs scaled to calibration: target -> result"
 
 # bench NAME SPEED_X WHOLE_S RSS_MB [emu run options]: 0 = not a target (tracked).
+# Each run is paired with the reference: one pass just before it and one just after, whose mean
+# gives that run's scale (the load on this machine changes within seconds). The judged figure is
+# the median of the runs' scaled figures: the best of them picks the luckiest pairing (a quiet
+# run between two disturbed reference passes), which on this VM overstated speeds by up to 2x.
+# speed_x and whole_s are the best raw figures, as before issue #12.
 bench() {
   local name=$1 speed_target=$2 whole_target=$3 rss_target=$4
   shift 4
-  local whole user sys rss rc ref_s scale best_speed=0 best_emu= best_whole=1e300 best_cpu=1e300 max_rss=0 pc_s= sim n=0
-  ref_s=$("$reference" 5 | cut -d' ' -f1)  # best pass, wall time
-  scale=$(awk -v r="$ref_s" -v c="$ref_cal_s" 'BEGIN { printf "%.3f", r / c }')
+  local whole user sys rss rc r1 r2 scale x w
+  local best_speed=0 best_emu=0 best_whole=1e300 best_cpu=1e300 max_rss=0 pc_s=0 sim n=0
+  local scaled_speeds=() scaled_wholes=() scales=()
   for ((i = 0; i < runs; ++i)); do
-    rm -rf "$out/$name"
+    rm -rf "${out:?}/$name"
+    r1=$("$reference" 1 | cut -d' ' -f1)
     "$measure" "$out/m.txt" "$emu" run "$here/$name.yaml" --out "$out/$name" -q "$@" > /dev/null
+    r2=$("$reference" 1 | cut -d' ' -f1)
     read -r whole user sys rss rc < "$out/m.txt"
     if ((rc >= 2)); then echo "bench/run.sh: emu run $name.yaml exited $rc" >&2; exit 2; fi
     n=$((n + 1))
-    local x w
+    scale=$(awk -v a="$r1" -v b="$r2" -v c="$ref_cal_s" 'BEGIN { printf "%.4f", (a + b) / 2 / c }')
     x=$(json_number "$out/$name/timing.json" speed_x)
     w=$(json_number "$out/$name/timing.json" wall_time_s)
+    scales+=("$scale")
+    scaled_speeds+=("$(awk -v a="$x" -v s="$scale" 'BEGIN { printf "%.0f", a * s }')")
+    scaled_wholes+=("$(awk -v a="$whole" -v s="$scale" 'BEGIN { printf "%.3f", a / s }')")
     if awk -v a="$x" -v b="$best_speed" 'BEGIN { exit !(a > b) }'; then best_speed=$x best_emu=$w; fi
     if awk -v a="$whole" -v b="$best_whole" 'BEGIN { exit !(a < b) }'; then
       best_whole=$whole pc_s=$(json_number "$out/$name/timing.json" pc_wall_time_s)
@@ -77,18 +88,19 @@ bench() {
     fi
   done
   sim=$(json_number "$out/$name/summary.json" sim_time_s)
+  local med_scale med_speed med_whole cpu_x
+  med_scale=$(median "${scales[@]}")
+  med_speed=$(median "${scaled_speeds[@]}")
+  med_whole=$(median "${scaled_wholes[@]}")
+  cpu_x=$(awk -v s="$sim" -v c="$best_cpu" 'BEGIN { printf "%.0f", s / c }')
   local verdict="" result=ok
   if [[ $speed_target != 0 ]]; then
-    local scaled
-    scaled=$(awk -v x="$best_speed" -v s="$scale" 'BEGIN { printf "%.0f", x * s }')
-    if ge "$scaled" "$speed_target"; then verdict+="speed ${scaled}x >= ${speed_target}x ok; "
-    else verdict+="speed ${scaled}x < ${speed_target}x BELOW; "; result=BELOW; fi
+    if ge "$med_speed" "$speed_target"; then verdict+="speed ${med_speed}x >= ${speed_target}x ok; "
+    else verdict+="speed ${med_speed}x < ${speed_target}x BELOW; "; result=BELOW; fi
   fi
   if [[ $whole_target != 0 ]]; then
-    local scaled
-    scaled=$(awk -v w="$best_whole" -v s="$scale" 'BEGIN { printf "%.3f", w / s }')
-    if ge "$whole_target" "$scaled"; then verdict+="whole ${scaled} s <= ${whole_target} s ok; "
-    else verdict+="whole ${scaled} s > ${whole_target} s OVER; "; result=BELOW; fi
+    if ge "$whole_target" "$med_whole"; then verdict+="whole ${med_whole} s <= ${whole_target} s ok; "
+    else verdict+="whole ${med_whole} s > ${whole_target} s OVER; "; result=BELOW; fi
   fi
   if [[ $rss_target != 0 ]]; then
     if ge "$rss_target" "$max_rss"; then verdict+="RSS ${max_rss} MB <= ${rss_target} MB ok"
@@ -97,8 +109,11 @@ bench() {
   verdict=${verdict%; }
   [[ -n $verdict ]] || verdict="(tracked)"
   [[ $result == ok ]] || fail=1
-  printf '%-11s %8.0fs %4d %7.4f %6.2f %9.3f %9.0f %9.3f %7.3f %8.1f %7.3f  %s\n' "$name" "$sim" "$n" "$ref_s" "$scale" \
-    "$best_emu" "$best_speed" "$best_whole" "$best_cpu" "$max_rss" "${pc_s:-0}" "$verdict"
+  # emu_s, speed_x: the fastest run's emulation (timing.json); whole_s, pc_s: the fastest whole
+  # command; cpu_s: the least user + sys CPU of a whole command and cpu_x simulated s per CPU s
+  # (hardly moved by the load); scale: the median of the runs' reference scales.
+  printf '%-11s %8.0fs %4d %6.2f %9.3f %9.0f %9.3f %7.3f %7.3f %7.0f %8.1f  %s\n' "$name" "$sim" "$n" "$med_scale" \
+    "$best_emu" "$best_speed" "$best_whole" "$pc_s" "$best_cpu" "$cpu_x" "$max_rss" "$verdict"
 }
 
 bench sleep_1h 20000 0 0

@@ -124,7 +124,6 @@ public:
 
     void write_files(const std::string& dir, const sc_core::sc_time& t) override {
         board_.flash.save(dir + "/flash.bin");
-        write_truth_csv(dir + "/truth.csv", *traj_, spec_.mount, spec_.truth_rate_hz, t.to_seconds());
         // The truth at the accelerometer's own sample instants (its clock), for exact scoring.
         std::vector<double> times;
         for (std::uint64_t k = 0, n = board_.accel.samples_by(t); k < n; ++k)
@@ -135,6 +134,12 @@ public:
         for (std::uint64_t k = 0, n = board_.gyro.samples_by(t); k < n; ++k)
             times.push_back(board_.gyro.sample_time(k).to_seconds());
         write_truth_at(dir + "/truth_gyro.csv", *traj_, spec_.mount, times);
+    }
+
+    bool write_truth(const std::string& dir, const sc_core::sc_time& t, host::TruthTable* kept,
+                     double keep_to_s) override {
+        write_truth_csv(dir + "/truth.csv", *traj_, spec_.mount, spec_.truth_rate_hz, t.to_seconds(), kept, keep_to_s);
+        return true;
     }
 
 private:

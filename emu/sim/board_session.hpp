@@ -15,6 +15,7 @@
 #include "emu/sim/run.hpp"
 #include "models/core/diagnostics.hpp"
 #include "models/core/trace.hpp"
+#include "tools/host/truth_table.hpp"
 
 namespace emu::sim {
 
@@ -24,7 +25,14 @@ public:
     virtual std::vector<std::uint8_t> uart_received() const = 0;
     virtual std::uint64_t uart_framing_errors() const = 0;
     virtual void summarize(nlohmann::ordered_json& summary, const sc_core::sc_time& t_end) = 0;
+    // Every output file but truth.csv (write_truth).
     virtual void write_files(const std::string& dir, const sc_core::sc_time& t_end) = 0;
+    // Writes DIR/truth.csv, if the board has a truth, keeping its rows up to keep_to_s in
+    // `kept` for the PC side (host::TruthTable); false: no truth (the file is not written).
+    virtual bool write_truth(const std::string& /*dir*/, const sc_core::sc_time& /*t_end*/,
+                             host::TruthTable* /*kept*/, double /*keep_to_s*/) {
+        return false;
+    }
     // When the PC received its last byte (seconds; -1: none yet).
     virtual double last_rx_s() const = 0;
     // Whether the PC is still receiving a transfer it asked for (the run then goes on).

@@ -183,6 +183,17 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
         r.vcd_path = staging_dir + "/trace.vcd";
         vcd.write(r.vcd_path, t_end);
     }
+    // truth.csv is written when the PC side first asks for it, keeping the rows it needs in
+    // memory (no reading of the text back), or after it, if it did not ask.
+    bool truth_written = false;
+    host::TruthTable truth;
+    const host::TruthRows truth_rows = [&](double keep_to_s) -> const host::TruthTable& {
+        if (!truth_written) {
+            truth_written = true;
+            board->write_truth(staging_dir, t_end, &truth, keep_to_s);
+        }
+        return truth;
+    };
     const auto pc0 = std::chrono::steady_clock::now();
     if (spec.board == BoardKind::imu && spec.analysis) {
         host::PipelineOptions po = spec.pipeline;
@@ -192,7 +203,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
             for (std::size_t i = 1; i < f.size(); ++i) po.restart_first_tick_s.push_back(f[i].to_seconds());
         }
         try {
-            const auto pj = host::run_pipeline(staging_dir, po);
+            const auto pj = host::run_pipeline(staging_dir, po, &truth_rows);
             for (const auto& [k, v] : pj.items()) s[k] = v;
         } catch (const std::exception& e) {
             // The run's own outputs stand; the PC side says what it could not do.
@@ -200,6 +211,11 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
             std::fprintf(stderr, "emu: the PC side (decode, fuse, score) failed: %s\n", e.what());
         }
     }
+    if (!truth_written) {
+        truth_written = true;
+        board->write_truth(staging_dir, t_end, nullptr, 0);
+    }
+    truth = host::TruthTable{};  // the PC side is done with it
     if (spec.plots) {
         try {
             const auto rep = host::make_plots(staging_dir, staging_dir + "/plots");

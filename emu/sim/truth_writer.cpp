@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "tools/host/csv_out.hpp"
+
 namespace emu::sim {
 
 namespace {
@@ -13,42 +15,77 @@ namespace {
 const char* kHeader =
     "t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg,gx_dps,gy_dps,gz_dps,ax_g,ay_g,az_g,vn_mps,ve_mps,vd_mps,pn_m,pe_m,pd_m\n";
 
-void row(std::FILE* f, double t, const motion::Trajectory& traj, const Eigen::Matrix3d& s_from_b) {
+// One row; `kept` (if not null) gets the columns the PC side scores against, as the file reads back.
+void row(host::CsvOut& f, double t, const motion::Trajectory& traj, const Eigen::Matrix3d& s_from_b,
+         host::TruthRow* kept) {
     const motion::State st = traj.at(t);
     const auto e = motion::euler_of(st.q_nb);
     const Eigen::Vector3d w = s_from_b * st.omega_b_dps, a = s_from_b * st.f_b_g;
-    // Fixed decimals: the same doubles print the same bytes on every run and machine.
-    std::fprintf(f,
-                 "%.6f,%.9f,%.9f,%.9f,%.9f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.7f,%.7f,%.7f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
-                 t, st.q_nb.w(), st.q_nb.x(), st.q_nb.y(), st.q_nb.z(), e.roll_deg, e.pitch_deg, e.yaw_deg, w.x(), w.y(),
-                 w.z(), a.x(), a.y(), a.z(), st.v_n_mps.x(), st.v_n_mps.y(), st.v_n_mps.z(), st.p_n_m.x(),
-                 st.p_n_m.y(), st.p_n_m.z());
-}
-
-std::FILE* open(const std::string& path) {
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    if (!f) throw std::runtime_error(fmt::format("{}: cannot write", path));
-    std::fputs(kHeader, f);
-    return f;
+    // Fixed decimals: the same doubles print the same bytes on every run and machine
+    // ("%.6f,%.9f,%.9f,%.9f,%.9f,%.6f,...,%.7f,%.7f,%.7f,%.6f,...", as printf: host::CsvOut).
+    host::TruthRow r;
+    r.t_s = f.fixed(t, 6);
+    f.put(',');
+    double q[4];
+    const double qin[4] = {st.q_nb.w(), st.q_nb.x(), st.q_nb.y(), st.q_nb.z()};
+    for (int i = 0; i < 4; ++i) {
+        q[i] = f.fixed(qin[i], 9);
+        f.put(',');
+    }
+    for (int i = 0; i < 4; ++i) r.q_wxyz[i] = q[i];
+    for (double v : {e.roll_deg, e.pitch_deg, e.yaw_deg}) {
+        f.fixed(v, 6);
+        f.put(',');
+    }
+    for (int i = 0; i < 3; ++i) {
+        r.gyro_dps[i] = f.fixed(w[i], 6);
+        f.put(',');
+    }
+    for (int i = 0; i < 3; ++i) {
+        f.fixed(a[i], 7);
+        f.put(',');
+    }
+    for (int i = 0; i < 3; ++i) {
+        r.vel_n_mps[i] = f.fixed(st.v_n_mps[i], 6);
+        f.put(',');
+    }
+    for (int i = 0; i < 3; ++i) {
+        r.pos_n_m[i] = f.fixed(st.p_n_m[i], 6);
+        f.put(i < 2 ? ',' : '\n');
+    }
+    if (kept) *kept = r;
 }
 
 }  // namespace
 
 void write_truth_csv(const std::string& path, const motion::Trajectory& traj, const motion::Mount& mount,
-                     double rate_hz, double duration_s) {
-    std::FILE* f = open(path);
+                     double rate_hz, double duration_s, host::TruthTable* kept, double keep_to_s) {
+    host::CsvOut f(path);
+    f.text(kHeader);
     const Eigen::Matrix3d s_from_b = motion::sensor_from_body(mount);
     const auto n = static_cast<long long>(std::floor(duration_s * rate_hz + 1e-9));
-    for (long long k = 0; k <= n; ++k) row(f, static_cast<double>(k) / rate_hz, traj, s_from_b);
-    std::fclose(f);
+    if (kept) {
+        *kept = host::TruthTable{};
+        kept->path = path;
+        kept->rows_in_file = static_cast<std::size_t>(n + 1);
+    }
+    host::TruthRow r;
+    for (long long k = 0; k <= n; ++k) {
+        const double t = static_cast<double>(k) / rate_hz;
+        const bool keep = kept && t <= keep_to_s;
+        row(f, t, traj, s_from_b, keep ? &r : nullptr);
+        if (keep) kept->add(r);
+    }
+    f.close();
 }
 
 void write_truth_at(const std::string& path, const motion::Trajectory& traj, const motion::Mount& mount,
                     const std::vector<double>& times_s) {
-    std::FILE* f = open(path);
+    host::CsvOut f(path);
+    f.text(kHeader);
     const Eigen::Matrix3d s_from_b = motion::sensor_from_body(mount);
-    for (double t : times_s) row(f, t, traj, s_from_b);
-    std::fclose(f);
+    for (double t : times_s) row(f, t, traj, s_from_b, nullptr);
+    f.close();
 }
 
 }  // namespace emu::sim

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "models/motion/trajectory.hpp"
+#include "tools/host/truth_table.hpp"
 
 namespace emu::sim {
 
@@ -13,8 +14,9 @@ namespace emu::sim {
 // gx_dps, gy_dps, gz_dps (true rate, sensor axes), ax_g, ay_g, az_g (specific force, sensor
 // axes: what an ideal accelerometer reads), vn_mps, ve_mps, vd_mps, pn_m, pe_m, pd_m (sensor
 // velocity and position in NED). Fixed-point text, so files are byte-identical across runs.
+// `kept` (if not null) gets the rows up to keep_to_s as the PC side reads them (host::TruthTable).
 void write_truth_csv(const std::string& path, const motion::Trajectory& traj, const motion::Mount& mount,
-                     double rate_hz, double duration_s);
+                     double rate_hz, double duration_s, host::TruthTable* kept = nullptr, double keep_to_s = 0);
 void write_truth_at(const std::string& path, const motion::Trajectory& traj, const motion::Mount& mount,
                     const std::vector<double>& times_s);
 

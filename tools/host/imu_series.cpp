@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "tools/host/csv.hpp"
+#include "tools/host/csv_out.hpp"
 
 namespace emu::host {
 
@@ -41,16 +42,28 @@ ImuSeries read_imu_csv(const std::string& path) {
 }
 
 void write_imu_csv(const std::string& path, const ImuSeries& series) {
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
-    if (!f) throw std::runtime_error(fmt::format("{}: cannot write", path));
-    std::fputs("t_s,ax_g,ay_g,az_g,gx_dps,gy_dps,gz_dps,accel_clipped,gyro_clipped\n", f.get());
-    // %.17g would round-trip every double; 9 significant digits is far below the sensors'
-    // resolution (1/4096 g, 1/131 deg/s) and keeps the file small.
-    for (const auto& x : series.samples)
-        std::fprintf(f.get(), "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%u,%u\n", x.t_s, x.accel_g.x(), x.accel_g.y(),
-                     x.accel_g.z(), x.gyro_dps.x(), x.gyro_dps.y(), x.gyro_dps.z(), unsigned{x.accel_clipped},
-                     unsigned{x.gyro_clipped});
-    if (std::ferror(f.get())) throw std::runtime_error(fmt::format("{}: write failed", path));
+    CsvOut f(path);
+    f.text("t_s,ax_g,ay_g,az_g,gx_dps,gy_dps,gz_dps,accel_clipped,gyro_clipped\n");
+    // "%.6f,%.9g,...,%u,%u" (CsvOut writes what printf does). %.17g would round-trip every
+    // double; 9 significant digits is far below the sensors' resolution (1/4096 g, 1/131 deg/s)
+    // and keeps the file small.
+    for (const auto& x : series.samples) {
+        f.fixed(x.t_s, 6);
+        for (int i = 0; i < 3; ++i) {
+            f.put(',');
+            f.g9(x.accel_g[i]);
+        }
+        for (int i = 0; i < 3; ++i) {
+            f.put(',');
+            f.g9(x.gyro_dps[i]);
+        }
+        f.put(',');
+        f.uint(x.accel_clipped);
+        f.put(',');
+        f.uint(x.gyro_clipped);
+        f.put('\n');
+    }
+    f.close();
 }
 
 }  // namespace emu::host

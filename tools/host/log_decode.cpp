@@ -5,10 +5,12 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <set>
 
 #include <fmt/format.h>
 
+#include "tools/host/csv_out.hpp"
 #include "tools/host/units.hpp"
 
 namespace emu::host {
@@ -807,9 +809,13 @@ TransferParse parse_transfer(const std::vector<std::uint8_t>& s, std::size_t log
 }  // namespace
 
 void write_ticks_csv(const std::string& path, const DecodedLog& log) {
-    std::ofstream f(path);
-    if (!f) throw DecodeError(fmt::format("{}: cannot write", path));
-    f << "tick,t_s,accel_samples,gyro_samples,accel_overflow,gyro_overflow\n";
+    std::unique_ptr<CsvOut> f;
+    try {
+        f = std::make_unique<CsvOut>(path);
+    } catch (const std::runtime_error&) {
+        throw DecodeError(fmt::format("{}: cannot write", path));
+    }
+    f->text("tick,t_s,accel_samples,gyro_samples,accel_overflow,gyro_overflow\n");
     if (log.tick_count() == 0) return;
     std::size_t ia = 0, ig = 0;
     const auto& A = log.accel.ticks;
@@ -819,12 +825,26 @@ void write_ticks_csv(const std::string& path, const DecodedLog& log) {
         while (ig < G.size() && G[ig].tick < k) ++ig;
         const TickData* a = ia < A.size() && A[ia].tick == k ? &A[ia] : nullptr;
         const TickData* g = ig < G.size() && G[ig].tick == k ? &G[ig] : nullptr;
-        const auto n = [](const TickData* t) { return t ? fmt::format("{}", t->samples.size()) : std::string("nan"); };
-        const auto o = [](const TickData* t) { return t ? std::string(t->overflow ? "1" : "0") : std::string("nan"); };
-        f << fmt::format("{},{:.6f},{},{},{},{}\n", k, log.tick_time_s(static_cast<std::uint32_t>(k)), n(a), n(g), o(a),
-                         o(g));
+        // "{},{:.6f},{},{},{},{}": tick, time, samples (nan: no record), overflow flags.
+        f->uint(k);
+        f->put(',');
+        f->fixed(log.tick_time_s(static_cast<std::uint32_t>(k)), 6);
+        for (const TickData* t : {a, g}) {
+            f->put(',');
+            if (t) f->uint(t->samples.size());
+            else f->text("nan");
+        }
+        for (const TickData* t : {a, g}) {
+            f->put(',');
+            f->text(t ? (t->overflow ? "1" : "0") : "nan");
+        }
+        f->put('\n');
     }
-    if (!f) throw DecodeError(fmt::format("{}: write failed", path));
+    try {
+        f->close();
+    } catch (const std::runtime_error&) {
+        throw DecodeError(fmt::format("{}: write failed", path));
+    }
 }
 
 nlohmann::ordered_json decode_report(const DecodedLog& log) {

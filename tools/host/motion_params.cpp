@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "tools/host/csv.hpp"
+#include "tools/host/csv_out.hpp"
 
 namespace emu::host {
 
@@ -60,12 +61,6 @@ std::vector<Vec3> positions(const std::vector<double>& t, const std::vector<Vec3
     std::vector<Vec3> p(v.size(), Vec3::Zero());
     for (std::size_t i = 1; i < v.size(); ++i) p[i] = p[i - 1] + trapezoid(v[i - 1], v[i], t[i] - t[i - 1]);
     return p;
-}
-
-std::unique_ptr<std::FILE, int (*)(std::FILE*)> open_write(const std::string& path) {
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
-    if (!f) throw std::runtime_error(fmt::format("{}: cannot write", path));
-    return f;
 }
 
 // Linear interpolation of the truth at time t (cursor j moves forward only).
@@ -271,13 +266,18 @@ std::vector<MotionSample> motion_parameters(const ImuSeries& imu, const std::vec
 }
 
 void write_motion_csv(const std::string& path, const std::vector<MotionSample>& m) {
-    auto f = open_write(path);
-    std::fputs("t_s,an_mps2,ae_mps2,ad_mps2,vn_mps,ve_mps,vd_mps,pn_m,pe_m,pd_m\n", f.get());
-    for (const auto& x : m)
-        std::fprintf(f.get(), "%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", x.t_s, x.accel_n_mps2.x(),
-                     x.accel_n_mps2.y(), x.accel_n_mps2.z(), x.vel_n_mps.x(), x.vel_n_mps.y(), x.vel_n_mps.z(),
-                     x.pos_n_m.x(), x.pos_n_m.y(), x.pos_n_m.z());
-    if (std::ferror(f.get())) throw std::runtime_error(fmt::format("{}: write failed", path));
+    CsvOut f(path);
+    f.text("t_s,an_mps2,ae_mps2,ad_mps2,vn_mps,ve_mps,vd_mps,pn_m,pe_m,pd_m\n");
+    for (const auto& x : m) {  // "%.6f" each
+        f.fixed(x.t_s, 6);
+        for (const Vec3* v : {&x.accel_n_mps2, &x.vel_n_mps, &x.pos_n_m})
+            for (int i = 0; i < 3; ++i) {
+                f.put(',');
+                f.fixed((*v)[i], 6);
+            }
+        f.put('\n');
+    }
+    f.close();
 }
 
 std::vector<MotionSample> read_motion_csv(const std::string& path) {

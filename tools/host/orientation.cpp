@@ -8,26 +8,36 @@
 #include <fmt/format.h>
 
 #include "tools/host/csv.hpp"
+#include "tools/host/csv_out.hpp"
 #include "tools/host/quat.hpp"
 
 namespace emu::host {
 
 void write_orientation_csv(const std::string& path, const std::vector<OrientationSample>& samples, bool with_p_trace) {
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
-    if (!f) throw std::runtime_error(fmt::format("{}: cannot write", path));
-    std::fputs(with_p_trace ? "t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg,p_trace\n"
-                            : "t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg\n",
-               f.get());
+    CsvOut f(path);
+    f.text(with_p_trace ? "t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg,p_trace\n"
+                        : "t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg\n");
     for (const auto& s : samples) {
         const Eigen::Quaterniond q = s.q_nb.normalized();
         const Eigen::Vector3d e = quat::to_euler(q) * quat::kDegPerRad;
-        // "+ 0.0" turns a -0.0 into 0.0 so equal attitudes print equal text.
-        std::fprintf(f.get(), "%.6f,%.9f,%.9f,%.9f,%.9f,%.6f,%.6f,%.6f", s.t_s, q.w() + 0.0, q.x() + 0.0, q.y() + 0.0,
-                     q.z() + 0.0, e.x() + 0.0, e.y() + 0.0, e.z() + 0.0);
-        if (with_p_trace) std::fprintf(f.get(), ",%.9f", s.p_trace);
-        std::fputc('\n', f.get());
+        // "%.6f,%.9f,%.9f,%.9f,%.9f,%.6f,%.6f,%.6f[,%.9f]"; "+ 0.0" turns a -0.0 into 0.0 so
+        // equal attitudes print equal text.
+        f.fixed(s.t_s, 6);
+        for (const double v : {q.w(), q.x(), q.y(), q.z()}) {
+            f.put(',');
+            f.fixed(v + 0.0, 9);
+        }
+        for (int i = 0; i < 3; ++i) {
+            f.put(',');
+            f.fixed(e[i] + 0.0, 6);
+        }
+        if (with_p_trace) {
+            f.put(',');
+            f.fixed(s.p_trace, 9);
+        }
+        f.put('\n');
     }
-    if (std::ferror(f.get())) throw std::runtime_error(fmt::format("{}: write failed", path));
+    f.close();
 }
 
 std::vector<OrientationSample> read_orientation_csv(const std::string& path) {

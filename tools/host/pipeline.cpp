@@ -1,6 +1,7 @@
 #include "tools/host/pipeline.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <optional>
@@ -15,6 +16,7 @@
 #include "tools/host/metrics.hpp"
 #include "tools/host/motion_params.hpp"
 #include "tools/host/orientation.hpp"
+#include "tools/host/truth_table.hpp"
 
 namespace emu::host {
 
@@ -124,7 +126,12 @@ const std::vector<std::string>& baseline_filters() {
     return names;
 }
 
-Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
+namespace {
+
+// run_pipeline with the truth either from `truth_rows` (emu run: in memory, possibly only its
+// first rows; the end of the truth any step asked about goes into `asked_to_s`) or, null, from
+// DIR/truth.csv.
+Json pipeline(const std::string& dir, const PipelineOptions& o, const TruthRows* truth_rows, double& asked_to_s) {
     Json pc = Json::object();
     std::string used;
     const DecodedLog log = decode_run_source(dir, o.source, used);
@@ -168,17 +175,39 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
 
     // On the truth's clock (align.hpp), so that every later file compares row by row.
     const std::string truth_csv = (fs::path(dir) / "truth.csv").string();
-    const bool have_truth = fs::exists(truth_csv);
-    // Read once: the clock alignment, the orientation score and the motion score all use it.
-    CsvTable truth_table;
-    if (have_truth) truth_table = read_csv(truth_csv);
     double fallback = o.fallback_offset_s;
     if (!log.gyro.ticks.empty() || !log.accel.ticks.empty()) fallback -= log.tick_time_s(log.first_tick) - kTickPeriod_s;
-    RateTruth rt;
-    if (have_truth) rt = rate_truth(truth_table);
+    std::vector<ImuSeries> parts = split_segments(imu, log);
+    // The truth, read once: the clock alignment, the orientation score and the motion score all
+    // use it. In memory (emu run), only up to well past the decoded data's end: its times plus
+    // the largest shift the alignment may give them (each restart's search adds at most
+    // kMaxRestartGap_s), with a margin; `asked_to_s` then records how far each step looked.
+    const TruthTable* truth = nullptr;
+    TruthTable read;   // from the file: the attitude and motion columns converted where used, as always
+    CsvTable table;
+    if (truth_rows) {
+        double shift = std::abs(fallback) + 1.0;
+        for (const double t : o.restart_first_tick_s) shift = std::max(shift, std::abs(t) + 1.0);
+        shift += kMaxRestartGap_s * static_cast<double>(parts.size());
+        truth = &(*truth_rows)(imu.samples.back().t_s + shift + 60.0);
+    } else if (fs::exists(truth_csv)) {
+        table = read_csv(truth_csv);
+        read.path = truth_csv;
+        read.rate = rate_truth(table);
+        read.rows_in_file = read.rows_kept = table.rows.size();
+        truth = &read;
+    }
+    const bool have_truth = truth != nullptr;
+    // How far after the data the steps below look into the truth: the correlation's window
+    // (the segment's rows, shifted by at most guess + lag) and a restart's gap search.
+    const auto asked = [&asked_to_s](double t_s) { asked_to_s = std::max(asked_to_s, t_s); };
+    const RateTruth empty_rate;
+    const RateTruth& rt = have_truth ? truth->rate : empty_rate;
     TimeOffset off{fallback, std::nan(""), false};
-    const std::vector<ImuSeries> parts = split_segments(imu, log);
-    if (have_truth) off = estimate_time_offset(parts.front(), rt, fallback);
+    if (have_truth) {
+        if (!parts.front().samples.empty()) asked(parts.front().samples.back().t_s + fallback + 0.5);
+        off = estimate_time_offset(parts.front(), rt, fallback);
+    }
     pc["time_offset_s"] = off.offset_s;
     pc["time_offset_from"] = off.from_correlation ? "gyro correlation" : "first Timer1 interrupt";
     pc["time_offset_corr"] = number_or_null(off.corr);
@@ -209,11 +238,14 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
                 so = TimeOffset{guess, std::nan(""), false};
                 if (have_truth && !parts[i].samples.empty() && !rt.t_s.empty()) {
                     // Within 0.15 s of it (the ISR's phase, the sensors' start): no stride to confuse.
+                    asked(parts[i].samples.back().t_s + guess + 0.15);
                     const TimeOffset c = estimate_time_offset(parts[i], rt, guess, 0.15, kSegmentAnalysis_s);
                     if (c.from_correlation) so = c;
                 }
             } else if (have_truth && !parts[i].samples.empty() && !rt.t_s.empty()) {
                 // The gap is at least 0 and at most what is left of the truth after the segment's start.
+                asked(parts[i].samples.front().t_s + prev + kMaxRestartGap_s);
+                asked(parts[i].samples.back().t_s + prev + kMaxRestartGap_s + 0.5);
                 const double g = std::min(kMaxRestartGap_s, rt.t_s.back() - (parts[i].samples.front().t_s + prev));
                 if (g > 0) {
                     so = estimate_time_offset(parts[i], rt, prev + 0.5 * (g - 0.5), 0.5 * (g + 0.5), kSegmentAnalysis_s);
@@ -236,8 +268,12 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     pc["segments"] = segs;
     // Each segment on the truth's clock, for fusing apart; imu.csv is all of them in one.
     const std::vector<ImuSeries> shifted = place_segments(parts, offsets);
+    parts.clear();
+    parts.shrink_to_fit();
     imu.samples.clear();
     for (const auto& part : shifted) imu.samples.insert(imu.samples.end(), part.samples.begin(), part.samples.end());
+    // The scores below look at the truth where the estimates are: within the rows' times.
+    if (!imu.samples.empty()) asked(imu.samples.back().t_s);
     write_imu_csv((fs::path(dir) / "imu.csv").string(), imu);
     // A sensor without a sample (its imu.csv columns are nan): nothing to fuse.
     if (log.accel.sample_count() == 0 || log.gyro.sample_count() == 0) {
@@ -261,14 +297,15 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     out["pc"] = pc;
 
     if (have_truth) {
-        const TruthSeries truth = truth_series(truth_table);
-        Json sc = score_json(score_orientation(est, truth, o.score_from_s));
+        if (!truth_rows) read.attitude = truth_series(table);
+        const TruthSeries& truth_q = truth->attitude;
+        Json sc = score_json(score_orientation(est, truth_q, o.score_from_s));
         Json orientation = sc["orientation"];
         orientation["filter"] = o.filter;
         orientation["samples"] = sc["samples"];
         Json bj = Json::object();
         for (std::size_t i = 0; i < baselines.size(); ++i) {
-            const Json b = score_json(score_orientation(baselines[i], truth, o.score_from_s));
+            const Json b = score_json(score_orientation(baselines[i], truth_q, o.score_from_s));
             bj[baseline_filters()[i]] = {{"inclination_rmse_deg", b["orientation"]["inclination_rmse_deg"]},
                                          {"roll_rmse_deg", b["orientation"]["roll"]["rmse_deg"]},
                                          {"pitch_rmse_deg", b["orientation"]["pitch"]["rmse_deg"]}};
@@ -283,11 +320,27 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
         const auto motion = motion_parameters(imu, est, mo);
         write_motion_csv((fs::path(dir) / "motion.csv").string(), motion);
         if (have_truth) {
-            const Json m = score_motion(motion, truth_motion(truth_table), mo);
+            if (!truth_rows) read.motion = truth_motion(table);
+            const Json m = score_motion(motion, truth->motion, mo);
             out["motion"] = m.contains("motion") ? m["motion"] : m;
         }
     }
     return out;
+}
+
+}  // namespace
+
+Json run_pipeline(const std::string& dir, const PipelineOptions& o, const TruthRows* truth_rows) {
+    double asked_to_s = -std::numeric_limits<double>::infinity();
+    Json out = pipeline(dir, o, truth_rows, asked_to_s);
+    if (!truth_rows) return out;
+    // Rows left out of the memory can have changed nothing only if every step looked well
+    // before the last row kept (a second to spare for the interpolation's neighbours); else the
+    // whole file, as without the memory (never seen: the margin above is generous).
+    if (asked_to_s == -std::numeric_limits<double>::infinity()) return out;  // it needed no truth
+    const TruthTable& t = (*truth_rows)(-std::numeric_limits<double>::infinity());
+    if (t.complete() || asked_to_s + 1.0 < t.kept_to_s()) return out;
+    return pipeline(dir, o, nullptr, asked_to_s);
 }
 
 }  // namespace emu::host

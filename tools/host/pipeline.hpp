@@ -9,6 +9,7 @@
 // the main filter is (same rows, alignment and score_from_s): orientation.baselines.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -65,8 +66,17 @@ std::vector<OrientationSample> fuse_segments(const std::vector<ImuSeries>& segme
 // expect.inclination_beats accepts.
 const std::vector<std::string>& baseline_filters();
 
+struct TruthTable;
+// truth.csv's rows from memory (emu run, which writes the file as it keeps them): called with
+// the time up to which the pipeline needs them (at least), it writes DIR/truth.csv if that is
+// not done yet and returns the rows it kept (host::TruthTable); called again, the same table.
+using TruthRows = std::function<const TruthTable&(double keep_to_s)>;
+
 // Throws DecodeError / CsvError / std::invalid_argument with a message naming the file.
 // Returns {"pc": {...decode, time base, alignment...}, "orientation": {...}, "motion": {...}}.
-nlohmann::ordered_json run_pipeline(const std::string& dir, const PipelineOptions& options);
+// truth_rows null: DIR/truth.csv if it exists, read as text. Given: the same figures, from
+// memory; if a step needed more rows than were kept, the pipeline runs again on the file.
+nlohmann::ordered_json run_pipeline(const std::string& dir, const PipelineOptions& options,
+                                    const TruthRows* truth_rows = nullptr);
 
 }  // namespace emu::host

@@ -1,0 +1,125 @@
+#include "tools/host/csv_out.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace emu::host {
+
+namespace {
+
+constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12,
+                             1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+constexpr std::uint64_t kPow10i[] = {1ull, 10ull, 100ull, 1000ull, 10000ull, 100000ull, 1000000ull, 10000000ull,
+                                     100000000ull, 1000000000ull, 10000000000ull, 100000000000ull,
+                                     1000000000000ull, 10000000000000ull, 100000000000000ull};
+constexpr int kMaxExactDecimals = 14;
+// Below 2^52 every double is a multiple of at most half a unit, so the fraction's comparison
+// with 0.5 below is exact, and the integer fits.
+constexpr double kExactLimit = 4503599627370496.0;  // 2^52
+
+// Writes v in decimal at p (at least one digit), returns the count.
+int put_uint(char* p, std::uint64_t v) {
+    char tmp[20];
+    int n = 0;
+    do {
+        tmp[n++] = static_cast<char>('0' + v % 10);
+        v /= 10;
+    } while (v);
+    for (int i = 0; i < n; ++i) p[i] = tmp[n - 1 - i];
+    return n;
+}
+
+}  // namespace
+
+int format_fixed(char* out, double x, int decimals, double* as_read) {
+    const double a = std::fabs(x);
+    if (decimals < 0 || decimals > kMaxExactDecimals || !(a * kPow10[decimals] < kExactLimit)) {
+        // Large, non-finite or unusual: printf itself (rare; never in a run's files).
+        const int n = std::snprintf(out, kMaxFixedChars, "%.*f", decimals, x);
+        if (n < 0 || n >= kMaxFixedChars) throw std::runtime_error("format_fixed: number too long");
+        if (as_read) *as_read = std::strtod(out, nullptr);
+        return n;
+    }
+    // k = a·10^d rounded half to even, from the rounded product r and its exact error e
+    // (a·10^d = r + e; 10^d is exact for d <= 22). frac and 0.5 are multiples of r's unit, so
+    // frac != 0.5 decides alone (|e| is at most half a unit); at 0.5 the sign of e decides, and
+    // e == 0 is a true tie.
+    const double p10 = kPow10[decimals];
+    const double r = a * p10;
+    const double e = std::fma(a, p10, -r);
+    const double f = std::floor(r);
+    const double frac = r - f;
+    auto k = static_cast<std::uint64_t>(f);
+    if (frac > 0.5 || (frac == 0.5 && (e > 0 || (e == 0 && (k & 1))))) ++k;
+    char* p = out;
+    if (std::signbit(x)) *p++ = '-';
+    const std::uint64_t scale = kPow10i[decimals];
+    p += put_uint(p, k / scale);
+    if (decimals > 0) {
+        *p++ = '.';
+        std::uint64_t rem = k % scale;
+        for (int i = decimals - 1; i >= 0; --i) {
+            p[i] = static_cast<char>('0' + rem % 10);
+            rem /= 10;
+        }
+        p += decimals;
+    }
+    if (as_read) *as_read = std::copysign(static_cast<double>(k) / p10, x);
+    return static_cast<int>(p - out);
+}
+
+CsvOut::CsvOut(const std::string& path) : path_(path), buf_(1 << 20) {
+    f_ = std::fopen(path.c_str(), "wb");
+    if (!f_) throw std::runtime_error(fmt::format("{}: cannot write", path));
+}
+
+CsvOut::~CsvOut() {
+    if (!f_) return;
+    try {
+        close();
+    } catch (...) {
+    }
+}
+
+void CsvOut::flush() {
+    if (used_ && std::fwrite(buf_.data(), 1, used_, f_) != used_) failed_ = true;
+    used_ = 0;
+}
+
+void CsvOut::text(std::string_view s) {
+    if (s.size() > buf_.size()) {
+        flush();
+        if (std::fwrite(s.data(), 1, s.size(), f_) != s.size()) failed_ = true;
+        return;
+    }
+    std::memcpy(room(s.size()), s.data(), s.size());
+    used_ += s.size();
+}
+
+double CsvOut::fixed(double x, int decimals) {
+    double v = 0;
+    used_ += static_cast<std::size_t>(format_fixed(room(kMaxFixedChars), x, decimals, &v));
+    return v;
+}
+
+void CsvOut::g9(double x) {
+    // fmt's "{:.9g}" is printf's "%.9g" (checked against glibc in tests/host/test_csv_out.cpp).
+    char* p = room(64);
+    used_ += static_cast<std::size_t>(fmt::format_to(p, "{:.9g}", x) - p);
+}
+
+void CsvOut::uint(std::uint64_t v) { used_ += static_cast<std::size_t>(put_uint(room(24), v)); }
+
+void CsvOut::close() {
+    if (!f_) return;
+    flush();
+    const bool bad = failed_ || std::ferror(f_);
+    const bool close_bad = std::fclose(f_) != 0;
+    f_ = nullptr;
+    if (bad || close_bad) throw std::runtime_error(fmt::format("{}: write failed", path_));
+}
+
+}  // namespace emu::host

@@ -59,6 +59,7 @@ public:
         if (tail == "END\r\n") return false;
         return now.to_seconds() - since_s < 2.0;
     }
+    const std::vector<std::uint8_t>* flash_image() const override { return &board_.flash.image(); }
     std::uint64_t uart_framing_errors() const override { return board_.pc->framing_errors(); }
     double last_rx_s() const override { return board_.pc->last_received_s(); }
 

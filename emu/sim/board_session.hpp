@@ -33,6 +33,8 @@ public:
                              host::TruthTable* /*kept*/, double /*keep_to_s*/) {
         return false;
     }
+    // The flash image (flash.bin's bytes), for the PC side; null: the board has no flash file.
+    virtual const std::vector<std::uint8_t>* flash_image() const { return nullptr; }
     // When the PC received its last byte (seconds; -1: none yet).
     virtual double last_rx_s() const = 0;
     // Whether the PC is still receiving a transfer it asked for (the run then goes on).

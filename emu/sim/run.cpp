@@ -76,6 +76,10 @@ struct RunControl : sc_core::sc_module {
 
 double us(const sc_time& t) { return t.to_seconds() * 1e6; }
 
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 // When the PC has sent its last host entry, seconds: entries go out back to back, an entry due
 // while earlier bytes are still going out waits for them (board/serial_peer), 10 bit times a
 // byte (8N1 at device.pc.baud).
@@ -137,6 +141,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
 
     // sc_stop() at the end of the run is the plan, not news.
     sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+    const double setup_s = seconds_since(wall0);  // the firmware module loaded, the board built
     sc_core::sc_start();
     const sc_time t_end = sc_core::sc_time_stamp();
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -173,6 +178,8 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     s["findings"] = findings_json(diag);
 
     // The files first: the PC side and the plots read them from the staging folder.
+    const auto files0 = std::chrono::steady_clock::now();
+    double files_s = 0;  // writing the outputs the PC side does not make (truth.csv included)
     board->write_files(staging_dir, t_end);
     {
         std::ofstream f(staging_dir + "/uart.bin", std::ios::binary);
@@ -187,10 +194,17 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     // memory (no reading of the text back), or after it, if it did not ask.
     bool truth_written = false;
     host::TruthTable truth;
-    const host::TruthRows truth_rows = [&](double keep_to_s) -> const host::TruthTable& {
+    files_s += seconds_since(files0);
+    double truth_in_pc_s = 0;  // the part of the PC side's time that wrote truth.csv
+    host::RunInMemory mem;
+    mem.uart = &r.uart;
+    mem.flash = board->flash_image();
+    mem.truth = [&](double keep_to_s) -> const host::TruthTable& {
         if (!truth_written) {
+            const auto t0 = std::chrono::steady_clock::now();
             truth_written = true;
             board->write_truth(staging_dir, t_end, &truth, keep_to_s);
+            truth_in_pc_s = seconds_since(t0);
         }
         return truth;
     };
@@ -203,7 +217,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
             for (std::size_t i = 1; i < f.size(); ++i) po.restart_first_tick_s.push_back(f[i].to_seconds());
         }
         try {
-            const auto pj = host::run_pipeline(staging_dir, po, &truth_rows);
+            const auto pj = host::run_pipeline(staging_dir, po, &mem);
             for (const auto& [k, v] : pj.items()) s[k] = v;
         } catch (const std::exception& e) {
             // The run's own outputs stand; the PC side says what it could not do.
@@ -211,11 +225,16 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
             std::fprintf(stderr, "emu: the PC side (decode, fuse, score) failed: %s\n", e.what());
         }
     }
+    const double pipeline_s = seconds_since(pc0) - truth_in_pc_s;
+    files_s += truth_in_pc_s;
     if (!truth_written) {
+        const auto t0 = std::chrono::steady_clock::now();
         truth_written = true;
         board->write_truth(staging_dir, t_end, nullptr, 0);
+        files_s += seconds_since(t0);
     }
     truth = host::TruthTable{};  // the PC side is done with it
+    const auto plots0 = std::chrono::steady_clock::now();
     if (spec.plots) {
         try {
             const auto rep = host::make_plots(staging_dir, staging_dir + "/plots");
@@ -225,7 +244,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
             std::fprintf(stderr, "emu: --plots: %s\n", e.what());
         }
     }
-    const double pc_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pc0).count();
+    const double pc_wall_s = pipeline_s + seconds_since(plots0);
 
     s["checks"] = evaluate_checks(s, spec.expect, spec.inclination_beats);
     bool checks_pass = true;
@@ -241,7 +260,9 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
                 {"speed_x", wall_s > 0 ? t_end.to_seconds() / wall_s : 0.0},
                 {"fast_forwards", cs.fast_forwards},
                 {"kernel_syncs", cs.syncs},
-                {"pc_wall_time_s", pc_wall_s}};
+                {"pc_wall_time_s", pc_wall_s},
+                {"setup_wall_time_s", setup_s},
+                {"files_wall_time_s", files_s}};
     {
         std::ofstream f(staging_dir + "/summary.json");
         f << s.dump(2) << "\n";

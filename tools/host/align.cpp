@@ -22,11 +22,26 @@ RateTruth rate_truth(const CsvTable& t) {
 
 namespace {
 
+// The first row later than t (upper_bound), from `hint`, the answer for an earlier t: a walk
+// forward of a row or two when the times come in order, as they do below (the samples of a
+// window at one lag), instead of a binary search over the whole truth per sample.
+std::size_t later_row(const std::vector<double>& t_s, double t, std::size_t& hint) {
+    std::size_t k = hint;
+    if (k > t_s.size() || (k > 0 && t_s[k - 1] > t)) k = 0;  // earlier than the hint: search all
+    // A few steps forward, then a binary search of the rest (a first call, a jump).
+    for (int step = 0; step < 4 && k < t_s.size() && t_s[k] <= t; ++step) ++k;
+    if (k < t_s.size() && t_s[k] <= t)
+        k = static_cast<std::size_t>(std::upper_bound(t_s.begin() + static_cast<std::ptrdiff_t>(k), t_s.end(), t) -
+                                     t_s.begin());
+    hint = k;
+    return k;
+}
+
 // The true rate at time t by linear interpolation (truth rows are uniform and increasing).
-bool truth_at(const RateTruth& tr, double t, Eigen::Vector3d& out) {
+bool truth_at(const RateTruth& tr, double t, Eigen::Vector3d& out, std::size_t& hint) {
     if (tr.t_s.size() < 2 || t < tr.t_s.front() || t > tr.t_s.back()) return false;
-    const auto it = std::upper_bound(tr.t_s.begin(), tr.t_s.end(), t);
-    const std::size_t k = it == tr.t_s.end() ? tr.t_s.size() - 1 : static_cast<std::size_t>(it - tr.t_s.begin());
+    const std::size_t after = later_row(tr.t_s, t, hint);
+    const std::size_t k = after == tr.t_s.size() ? tr.t_s.size() - 1 : after;
     const std::size_t j = k - 1;
     const double span = tr.t_s[k] - tr.t_s[j];
     const double w = span > 0 ? (t - tr.t_s[j]) / span : 0.0;
@@ -39,10 +54,10 @@ bool truth_at(const RateTruth& tr, double t, Eigen::Vector3d& out) {
 // most of the window past the truth's end cannot win on the few samples left.
 double correlation(const std::vector<const ImuSample*>& s, const RateTruth& tr, double offset) {
     double xy = 0, xx = 0, yy = 0;
-    std::size_t n = 0;
+    std::size_t n = 0, hint = 0;
     Eigen::Vector3d g;
     for (const ImuSample* p : s) {
-        if (!truth_at(tr, p->t_s + offset, g)) continue;
+        if (!truth_at(tr, p->t_s + offset, g, hint)) continue;
         xy += p->gyro_dps.dot(g);
         xx += p->gyro_dps.squaredNorm();
         yy += g.squaredNorm();
@@ -65,12 +80,12 @@ TimeOffset estimate_time_offset(const ImuSeries& imu, const RateTruth& truth, do
     std::vector<const ImuSample*> window;
     const double t0 = imu.samples.front().t_s;
     double true_ss = 0;
-    std::size_t true_n = 0;
+    std::size_t true_n = 0, hint = 0;
     Eigen::Vector3d g;
     for (const auto& s : imu.samples) {
         if (s.t_s - t0 > analysis_s) break;
         window.push_back(&s);
-        if (truth_at(truth, s.t_s + fallback_s, g)) {
+        if (truth_at(truth, s.t_s + fallback_s, g, hint)) {
             true_ss += g.squaredNorm();
             ++true_n;
         }

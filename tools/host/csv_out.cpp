@@ -71,7 +71,7 @@ int format_fixed(char* out, double x, int decimals, double* as_read) {
     return static_cast<int>(p - out);
 }
 
-CsvOut::CsvOut(const std::string& path) : path_(path), buf_(1 << 20) {
+CsvOut::CsvOut(const std::string& path) : path_(path), buf_(new char[kBufferBytes]) {
     f_ = std::fopen(path.c_str(), "wb");
     if (!f_) throw std::runtime_error(fmt::format("{}: cannot write", path));
 }
@@ -85,12 +85,12 @@ CsvOut::~CsvOut() {
 }
 
 void CsvOut::flush() {
-    if (used_ && std::fwrite(buf_.data(), 1, used_, f_) != used_) failed_ = true;
+    if (used_ && std::fwrite(buf_.get(), 1, used_, f_) != used_) failed_ = true;
     used_ = 0;
 }
 
 void CsvOut::text(std::string_view s) {
-    if (s.size() > buf_.size()) {
+    if (s.size() > kBufferBytes) {
         flush();
         if (std::fwrite(s.data(), 1, s.size(), f_) != s.size()) failed_ = true;
         return;

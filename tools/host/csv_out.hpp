@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,8 +30,10 @@ public:
     CsvOut& operator=(const CsvOut&) = delete;
 
     void text(std::string_view s);
+    static constexpr std::size_t kBufferBytes = 1 << 20;
+
     void put(char c) {
-        if (buf_.size() - used_ < 1) flush();
+        if (kBufferBytes - used_ < 1) flush();
         buf_[used_++] = c;
     }
     // printf "%.<decimals>f"; returns the value as the file will read back (format_fixed).
@@ -44,12 +47,12 @@ public:
 private:
     void flush();
     char* room(std::size_t n) {
-        if (buf_.size() - used_ < n) flush();
-        return buf_.data() + used_;
+        if (kBufferBytes - used_ < n) flush();
+        return buf_.get() + used_;
     }
     std::string path_;
     std::FILE* f_ = nullptr;
-    std::vector<char> buf_;
+    std::unique_ptr<char[]> buf_;  // kBufferBytes, not cleared (a vector would memset it)
     std::size_t used_ = 0;
     bool failed_ = false;
 };

@@ -24,10 +24,17 @@ namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
 DecodedLog decode_run_source(const std::string& dir, const std::string& source, std::string& used) {
+    return decode_run_source(dir, source, used, nullptr, nullptr);
+}
+
+DecodedLog decode_run_source(const std::string& dir, const std::string& source, std::string& used,
+                             const std::vector<std::uint8_t>* uart_bytes, const std::vector<std::uint8_t>* flash_bytes) {
     const fs::path uart = fs::path(dir) / "uart.bin", flash = fs::path(dir) / "flash.bin";
     if (source == "uart" || source == "auto") {
-        if (fs::exists(uart)) {
-            const auto bytes = read_file_bytes(uart.string());
+        if (uart_bytes || fs::exists(uart)) {
+            std::vector<std::uint8_t> read;
+            if (!uart_bytes) read = read_file_bytes(uart.string());
+            const auto& bytes = uart_bytes ? *uart_bytes : read;
             try {
                 DecodedLog log = decode_uart(bytes);
                 const bool complete = !log.transfers.empty() && log.transfers.back().complete;
@@ -43,6 +50,7 @@ DecodedLog decode_run_source(const std::string& dir, const std::string& source, 
         }
     }
     used = "flash.bin";
+    if (flash_bytes) return decode_flash(*flash_bytes);
     return decode_flash(read_file_bytes(flash.string()));
 }
 
@@ -70,20 +78,48 @@ std::vector<ImuSeries> place_segments(const std::vector<ImuSeries>& parts, const
                                                 offsets_s.size()));
     std::vector<ImuSeries> placed;
     double last_t = -std::numeric_limits<double>::infinity();
+    placed.reserve(parts.size());
     for (std::size_t i = 0; i < parts.size(); ++i) {
-        ImuSeries sh = shift_time(parts[i], offsets_s[i]);
-        if (i > 0) {  // rows stay in time order: drop those not later than the rows kept so far
-            ImuSeries kept = sh;
-            kept.samples.clear();
-            for (const auto& x : sh.samples)
-                if (x.t_s > last_t) kept.samples.push_back(x);
-            sh = kept;
+        // Shifted (shift_time's sum) and, after the first, only the rows later than those kept
+        // so far, so that the rows stay in time order: one copy of the rows, not three.
+        ImuSeries sh;
+        sh.samples.reserve(parts[i].samples.size());
+        for (const auto& x : parts[i].samples) {
+            ImuSample y = x;
+            y.t_s += offsets_s[i];
+            if (i == 0 || y.t_s > last_t) sh.samples.push_back(y);
         }
         if (!sh.samples.empty()) last_t = sh.samples.back().t_s;
-        placed.push_back(sh);
+        placed.push_back(std::move(sh));
     }
     return placed;
 }
+
+namespace {
+
+// fuse_segments on the segments as they lie one after the other in `rows` (segment i ends
+// before ends[i]): the rows of one segment are fused as they are, several are copied one at a
+// time (the pipeline holds the rows once, not once more as segments).
+std::vector<OrientationSample> fuse_placed(const ImuSeries& rows, const std::vector<std::size_t>& ends,
+                                           const std::string& filter, const FilterParams& params, const Mount& mount) {
+    const FilterParams p = without_gyro_delay(filter, params);
+    if (ends.size() == 1) return rows.samples.size() < 2 ? std::vector<OrientationSample>{} : fuse(rows, filter, p, mount);
+    std::vector<OrientationSample> all;
+    std::size_t begin = 0;
+    for (const std::size_t end : ends) {
+        if (end - begin >= 2) {
+            ImuSeries part;
+            part.samples.assign(rows.samples.begin() + static_cast<std::ptrdiff_t>(begin),
+                                rows.samples.begin() + static_cast<std::ptrdiff_t>(end));
+            const auto e = fuse(part, filter, p, mount);
+            all.insert(all.end(), e.begin(), e.end());
+        }
+        begin = end;
+    }
+    return all;
+}
+
+}  // namespace
 
 std::vector<OrientationSample> fuse_segments(const std::vector<ImuSeries>& segments, const std::string& filter,
                                              const FilterParams& params, const Mount& mount) {
@@ -131,10 +167,12 @@ namespace {
 // run_pipeline with the truth either from `truth_rows` (emu run: in memory, possibly only its
 // first rows; the end of the truth any step asked about goes into `asked_to_s`) or, null, from
 // DIR/truth.csv.
-Json pipeline(const std::string& dir, const PipelineOptions& o, const TruthRows* truth_rows, double& asked_to_s) {
+Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemory* mem, const TruthRows* truth_rows,
+              double& asked_to_s) {
     Json pc = Json::object();
     std::string used;
-    const DecodedLog log = decode_run_source(dir, o.source, used);
+    const DecodedLog log =
+        decode_run_source(dir, o.source, used, mem ? mem->uart : nullptr, mem ? mem->flash : nullptr);
     pc["source"] = used;
     pc["ticks"] = log.tick_count();
     pc["clean"] = log.clean();
@@ -267,11 +305,22 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const TruthRows*
     }
     pc["segments"] = segs;
     // Each segment on the truth's clock, for fusing apart; imu.csv is all of them in one.
-    const std::vector<ImuSeries> shifted = place_segments(parts, offsets);
-    parts.clear();
-    parts.shrink_to_fit();
-    imu.samples.clear();
-    for (const auto& part : shifted) imu.samples.insert(imu.samples.end(), part.samples.begin(), part.samples.end());
+    std::vector<std::size_t> ends;  // where each placed segment ends in imu
+    {
+        std::vector<ImuSeries> shifted = place_segments(parts, offsets);
+        parts.clear();
+        parts.shrink_to_fit();
+        imu.samples.clear();
+        if (shifted.size() == 1) {
+            imu.samples = std::move(shifted.front().samples);
+            ends.push_back(imu.samples.size());
+        } else {
+            for (const auto& part : shifted) {
+                imu.samples.insert(imu.samples.end(), part.samples.begin(), part.samples.end());
+                ends.push_back(imu.samples.size());
+            }
+        }
+    }
     // The scores below look at the truth where the estimates are: within the rows' times.
     if (!imu.samples.empty()) asked(imu.samples.back().t_s);
     write_imu_csv((fs::path(dir) / "imu.csv").string(), imu);
@@ -285,31 +334,36 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const TruthRows*
 
     // Each segment is fused on its own: across a restart nothing is known of the motion, so a
     // filter starts again from the accelerometer's tilt rather than integrate over the hole.
-    const auto est = fuse_segments(shifted, o.filter, o.params, o.mount);
+    const auto est = fuse_placed(imu, ends, o.filter, o.params, o.mount);
     const bool p_trace = find_filter(o.filter).has_p_trace;
     write_orientation_csv((fs::path(dir) / "orientation.csv").string(), est, p_trace);
-    // The baselines, at their defaults, on the same segments: the gyro alone is also a file
-    // (for the plots); every one is scored below as the main filter is.
-    std::vector<std::vector<OrientationSample>> baselines;
-    for (const auto& b : baseline_filters()) baselines.push_back(fuse_segments(shifted, b, FilterParams{}, o.mount));
-    write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), baselines.front(), false);  // "gyro"
+    // The baselines, at their defaults, on the same segments, one at a time: the gyro alone is
+    // also a file (for the plots), written before any score (a score that throws, no overlap
+    // with the truth, leaves the files written as before); every one is scored as the main
+    // filter is.
+    const auto& names = baseline_filters();
+    // gyro_est: the gyro's estimate, then each later baseline's in turn.
+    std::vector<OrientationSample> gyro_est = fuse_placed(imu, ends, names.front(), FilterParams{}, o.mount);
+    write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), gyro_est, false);  // "gyro"
     pc["filter"] = o.filter;
     out["pc"] = pc;
-
+    Json sc, bj = Json::object();
     if (have_truth) {
         if (!truth_rows) read.attitude = truth_series(table);
-        const TruthSeries& truth_q = truth->attitude;
-        Json sc = score_json(score_orientation(est, truth_q, o.score_from_s));
+        sc = score_json(score_orientation(est, truth->attitude, o.score_from_s));
+        for (std::size_t i = 0; i < names.size(); ++i) {
+            if (i > 0) gyro_est = fuse_placed(imu, ends, names[i], FilterParams{}, o.mount);  // the next one
+            const Json b = score_json(score_orientation(gyro_est, truth->attitude, o.score_from_s));
+            bj[names[i]] = {{"inclination_rmse_deg", b["orientation"]["inclination_rmse_deg"]},
+                            {"roll_rmse_deg", b["orientation"]["roll"]["rmse_deg"]},
+                            {"pitch_rmse_deg", b["orientation"]["pitch"]["rmse_deg"]}};
+        }
+    }
+    gyro_est = {};
+    if (have_truth) {
         Json orientation = sc["orientation"];
         orientation["filter"] = o.filter;
         orientation["samples"] = sc["samples"];
-        Json bj = Json::object();
-        for (std::size_t i = 0; i < baselines.size(); ++i) {
-            const Json b = score_json(score_orientation(baselines[i], truth_q, o.score_from_s));
-            bj[baseline_filters()[i]] = {{"inclination_rmse_deg", b["orientation"]["inclination_rmse_deg"]},
-                                         {"roll_rmse_deg", b["orientation"]["roll"]["rmse_deg"]},
-                                         {"pitch_rmse_deg", b["orientation"]["pitch"]["rmse_deg"]}};
-        }
         orientation["baselines"] = bj;
         out["orientation"] = orientation;
     }
@@ -330,9 +384,10 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const TruthRows*
 
 }  // namespace
 
-Json run_pipeline(const std::string& dir, const PipelineOptions& o, const TruthRows* truth_rows) {
+Json run_pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemory* mem) {
+    const TruthRows* truth_rows = mem && mem->truth ? &mem->truth : nullptr;
     double asked_to_s = -std::numeric_limits<double>::infinity();
-    Json out = pipeline(dir, o, truth_rows, asked_to_s);
+    Json out = pipeline(dir, o, mem, truth_rows, asked_to_s);
     if (!truth_rows) return out;
     // Rows left out of the memory can have changed nothing only if every step looked well
     // before the last row kept (a second to spare for the interpolation's neighbours); else the
@@ -340,7 +395,7 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o, const TruthR
     if (asked_to_s == -std::numeric_limits<double>::infinity()) return out;  // it needed no truth
     const TruthTable& t = (*truth_rows)(-std::numeric_limits<double>::infinity());
     if (t.complete() || asked_to_s + 1.0 < t.kept_to_s()) return out;
-    return pipeline(dir, o, nullptr, asked_to_s);
+    return pipeline(dir, o, mem, nullptr, asked_to_s);
 }
 
 }  // namespace emu::host

@@ -9,6 +9,7 @@
 // the main filter is (same rows, alignment and score_from_s): orientation.baselines.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -46,6 +47,10 @@ struct PipelineOptions {
 // "auto" (the UART transfer when there is a complete one, else the flash image). `used` gets
 // the file's name (summary.json's pc.source). Throws DecodeError naming the file.
 DecodedLog decode_run_source(const std::string& dir, const std::string& source, std::string& used);
+// The same with the bytes of DIR/uart.bin and DIR/flash.bin given (emu run has them in memory;
+// null: read the file).
+DecodedLog decode_run_source(const std::string& dir, const std::string& source, std::string& used,
+                             const std::vector<std::uint8_t>* uart_bytes, const std::vector<std::uint8_t>* flash_bytes);
 // The rows of each segment of the log (split at unknown gaps), on the decoded clock: a
 // segment's rows start where its first tick's samples may start, one period before that tick's
 // ISR. One series per segment (one if the log has none).
@@ -72,11 +77,20 @@ struct TruthTable;
 // not done yet and returns the rows it kept (host::TruthTable); called again, the same table.
 using TruthRows = std::function<const TruthTable&(double keep_to_s)>;
 
+// What emu run hands the pipeline in memory instead of files it has just written in DIR (no
+// reading back, no text parsed): the files' bytes, and truth.csv's rows.
+struct RunInMemory {
+    const std::vector<std::uint8_t>* uart = nullptr;   // uart.bin's bytes
+    const std::vector<std::uint8_t>* flash = nullptr;  // flash.bin's bytes
+    TruthRows truth;                                   // empty: DIR/truth.csv if it exists
+};
+
 // Throws DecodeError / CsvError / std::invalid_argument with a message naming the file.
 // Returns {"pc": {...decode, time base, alignment...}, "orientation": {...}, "motion": {...}}.
-// truth_rows null: DIR/truth.csv if it exists, read as text. Given: the same figures, from
-// memory; if a step needed more rows than were kept, the pipeline runs again on the file.
+// mem null: everything from DIR's files (truth.csv read as text). Given: the same figures,
+// from memory; if a step needed more truth rows than were kept, the pipeline runs again with
+// truth.csv read from the file.
 nlohmann::ordered_json run_pipeline(const std::string& dir, const PipelineOptions& options,
-                                    const TruthRows* truth_rows = nullptr);
+                                    const RunInMemory* mem = nullptr);
 
 }  // namespace emu::host

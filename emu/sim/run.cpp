@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -79,6 +81,24 @@ double us(const sc_time& t) { return t.to_seconds() * 1e6; }
 double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+// Wall and CPU time of a part of the run, summed over its laps (timing.json): on this shared
+// machine the wall time of a step waits for the CPU, its CPU time does not.
+struct Cost {
+    double wall_s = 0, cpu_s = 0;
+    struct Lap {
+        explicit Lap(Cost& c) : into(c) {}
+        Lap(const Lap&) = delete;
+        Lap& operator=(const Lap&) = delete;
+        Cost& into;
+        std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();
+        std::clock_t cpu0 = std::clock();
+        ~Lap() {
+            into.wall_s += seconds_since(wall0);
+            into.cpu_s += static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+        }
+    };
+};
 
 // When the PC has sent its last host entry, seconds: entries go out back to back, an entry due
 // while earlier bytes are still going out waits for them (board/serial_peer), 10 bit times a
@@ -178,8 +198,8 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     s["findings"] = findings_json(diag);
 
     // The files first: the PC side and the plots read them from the staging folder.
-    const auto files0 = std::chrono::steady_clock::now();
-    double files_s = 0;  // writing the outputs the PC side does not make (truth.csv included)
+    Cost files;  // writing the outputs the PC side does not make (truth.csv included)
+    std::optional<Cost::Lap> files_lap(std::in_place, files);
     board->write_files(staging_dir, t_end);
     {
         std::ofstream f(staging_dir + "/uart.bin", std::ios::binary);
@@ -194,21 +214,21 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     // memory (no reading of the text back), or after it, if it did not ask.
     bool truth_written = false;
     host::TruthTable truth;
-    files_s += seconds_since(files0);
-    double truth_in_pc_s = 0;  // the part of the PC side's time that wrote truth.csv
+    files_lap.reset();
+    Cost truth_in_pc;  // the part of the PC side's time that wrote truth.csv
     host::RunInMemory mem;
     mem.uart = &r.uart;
     mem.flash = board->flash_image();
     mem.truth = [&](double keep_to_s) -> const host::TruthTable& {
         if (!truth_written) {
-            const auto t0 = std::chrono::steady_clock::now();
+            const Cost::Lap lap{truth_in_pc};
             truth_written = true;
             board->write_truth(staging_dir, t_end, &truth, keep_to_s);
-            truth_in_pc_s = seconds_since(t0);
         }
         return truth;
     };
-    const auto pc0 = std::chrono::steady_clock::now();
+    Cost pc;  // the PC side (decode, fuse, score) and the plots
+    std::optional<Cost::Lap> pc_lap(std::in_place, pc);
     if (spec.board == BoardKind::imu && spec.analysis) {
         host::PipelineOptions po = spec.pipeline;
         if (cs.isr.count("T1")) {
@@ -225,16 +245,14 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
             std::fprintf(stderr, "emu: the PC side (decode, fuse, score) failed: %s\n", e.what());
         }
     }
-    const double pipeline_s = seconds_since(pc0) - truth_in_pc_s;
-    files_s += truth_in_pc_s;
+    pc_lap.reset();
     if (!truth_written) {
-        const auto t0 = std::chrono::steady_clock::now();
+        const Cost::Lap lap{files};
         truth_written = true;
         board->write_truth(staging_dir, t_end, nullptr, 0);
-        files_s += seconds_since(t0);
     }
     truth = host::TruthTable{};  // the PC side is done with it
-    const auto plots0 = std::chrono::steady_clock::now();
+    pc_lap.emplace(pc);
     if (spec.plots) {
         try {
             const auto rep = host::make_plots(staging_dir, staging_dir + "/plots");
@@ -244,7 +262,11 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
             std::fprintf(stderr, "emu: --plots: %s\n", e.what());
         }
     }
-    const double pc_wall_s = pipeline_s + seconds_since(plots0);
+    pc_lap.reset();
+    pc.wall_s -= truth_in_pc.wall_s;
+    pc.cpu_s -= truth_in_pc.cpu_s;
+    files.wall_s += truth_in_pc.wall_s;
+    files.cpu_s += truth_in_pc.cpu_s;
 
     s["checks"] = evaluate_checks(s, spec.expect, spec.inclination_beats);
     bool checks_pass = true;
@@ -260,9 +282,11 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
                 {"speed_x", wall_s > 0 ? t_end.to_seconds() / wall_s : 0.0},
                 {"fast_forwards", cs.fast_forwards},
                 {"kernel_syncs", cs.syncs},
-                {"pc_wall_time_s", pc_wall_s},
+                {"pc_wall_time_s", pc.wall_s},
+                {"pc_cpu_time_s", pc.cpu_s},
                 {"setup_wall_time_s", setup_s},
-                {"files_wall_time_s", files_s}};
+                {"files_wall_time_s", files.wall_s},
+                {"files_cpu_time_s", files.cpu_s}};
     {
         std::ofstream f(staging_dir + "/summary.json");
         f << s.dump(2) << "\n";

@@ -60,12 +60,27 @@ CrcState section_crc(const SensorLog& s) {
     return !s.crc_ok ? CrcState::not_received : *s.crc_ok ? CrcState::ok : CrcState::mismatch;
 }
 
-std::uint16_t crc16_ccitt_false(const std::uint8_t* d, std::size_t n) {
-    std::uint16_t c = 0xFFFF;
-    for (std::size_t i = 0; i < n; ++i) {
-        c = static_cast<std::uint16_t>(c ^ (d[i] << 8));
-        for (int k = 0; k < 8; ++k) c = static_cast<std::uint16_t>(c & 0x8000 ? (c << 1) ^ 0x1021 : c << 1);
+namespace {
+
+// The bit-by-bit CRC below for each byte value, once: a table lookup per byte instead of eight
+// shifts (a 7.7 MB transfer's CRC was a tenth of the PC side's time).
+struct CrcTable {
+    std::uint16_t t[256];
+    CrcTable() {
+        for (unsigned b = 0; b < 256; ++b) {
+            auto c = static_cast<std::uint16_t>(b << 8);
+            for (int k = 0; k < 8; ++k) c = static_cast<std::uint16_t>(c & 0x8000 ? (c << 1) ^ 0x1021 : c << 1);
+            t[b] = c;
+        }
     }
+};
+
+}  // namespace
+
+std::uint16_t crc16_ccitt_false(const std::uint8_t* d, std::size_t n) {
+    static const CrcTable table;
+    std::uint16_t c = 0xFFFF;
+    for (std::size_t i = 0; i < n; ++i) c = static_cast<std::uint16_t>((c << 8) ^ table.t[(c >> 8) ^ d[i]]);
     return c;
 }
 

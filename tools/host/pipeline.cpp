@@ -64,6 +64,7 @@ constexpr double kMaxRestartGap_s = 30.0, kSegmentAnalysis_s = 30.0;
 
 std::vector<ImuSeries> split_segments(const ImuSeries& imu, const DecodedLog& log) {
     std::vector<ImuSeries> parts(std::max<std::size_t>(1, log.segments.size()));
+    if (parts.size() == 1) parts.front().samples.reserve(imu.samples.size());
     std::size_t k = 0;
     for (const auto& s : imu.samples) {
         while (k + 1 < log.segments.size() && s.t_s >= log.tick_time_s(log.segments[k + 1].first_tick) - kTickPeriod_s) ++k;

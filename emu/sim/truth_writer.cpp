@@ -1,5 +1,6 @@
 #include "truth_writer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -68,6 +69,9 @@ void write_truth_csv(const std::string& path, const motion::Trajectory& traj, co
         *kept = host::TruthTable{};
         kept->path = path;
         kept->rows_in_file = static_cast<std::size_t>(n + 1);
+        // The rows up to keep_to_s (the count the loop below keeps, give or take one).
+        const double upto = std::min(static_cast<double>(n), std::floor(std::max(0.0, keep_to_s) * rate_hz)) + 2;
+        kept->reserve(static_cast<std::size_t>(upto));
     }
     host::TruthRow r;
     for (long long k = 0; k <= n; ++k) {

@@ -172,6 +172,7 @@ std::vector<MotionSample> motion_parameters(const ImuSeries& imu, const std::vec
                                             const MotionOptions& o) {
     if (att.empty()) throw std::invalid_argument("motion: no orientation samples");
     ImuSeries inside;  // the IMU samples the attitude covers
+    inside.samples.reserve(imu.samples.size());  // one allocation, not a doubling's two at once
     for (const auto& s : imu.samples)
         if (s.t_s >= att.front().t_s - kTimeTol_s && s.t_s <= att.back().t_s + kTimeTol_s) inside.samples.push_back(s);
     if (inside.samples.size() < 2)

@@ -13,6 +13,15 @@ double TruthTable::kept_to_s() const {
     return rate.t_s.empty() ? -std::numeric_limits<double>::infinity() : rate.t_s.back();
 }
 
+void TruthTable::reserve(std::size_t n) {
+    rate.t_s.reserve(n);
+    rate.gyro_dps.reserve(n);
+    attitude.t_s.reserve(n);
+    attitude.q_nb.reserve(n);
+    attitude.valid.reserve(n);
+    motion.reserve(n);
+}
+
 void TruthTable::add(const TruthRow& r) {
     // The checks and conversions of truth_series (metrics.cpp) and truth_motion
     // (motion_params.cpp), row by row, in the same order.

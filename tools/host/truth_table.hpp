@@ -42,6 +42,8 @@ struct TruthTable {
     bool complete() const { return rows_kept == rows_in_file; }
     // The time of the last row kept (-inf: none).
     double kept_to_s() const;
+    // Room for n rows (one allocation each, not a doubling's two at once).
+    void reserve(std::size_t n);
     // Appends a row as the three readers would (truth_series throws CsvError on a non-unit
     // quaternion or a time that does not increase, naming path).
     void add(const TruthRow& row);

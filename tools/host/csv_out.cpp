@@ -12,9 +12,6 @@ namespace {
 
 constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12,
                              1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-constexpr std::uint64_t kPow10i[] = {1ull, 10ull, 100ull, 1000ull, 10000ull, 100000ull, 1000000ull, 10000000ull,
-                                     100000000ull, 1000000000ull, 10000000000ull, 100000000000ull,
-                                     1000000000000ull, 10000000000000ull, 100000000000000ull};
 constexpr int kMaxExactDecimals = 14;
 // Below 2^52 every double is a multiple of at most half a unit, so the fraction's comparison
 // with 0.5 below is exact, and the integer fits.
@@ -54,18 +51,33 @@ int format_fixed(char* out, double x, int decimals, double* as_read) {
     const double frac = r - f;
     auto k = static_cast<std::uint64_t>(f);
     if (frac > 0.5 || (frac == 0.5 && (e > 0 || (e == 0 && (k & 1))))) ++k;
+    // k's digits, last first, two at a time, padded to one before the point; then in order
+    // with the point placed `decimals` from the end.
+    static constexpr char kPairs[] =
+        "0001020304050607080910111213141516171819202122232425262728293031323334353637383940414243444546474849"
+        "5051525354555657585960616263646566676869707172737475767778798081828384858687888990919293949596979899";
+    char rev[24];
+    int n = 0;
+    std::uint64_t v = k;
+    while (v >= 100) {
+        const auto r = static_cast<unsigned>(v % 100);
+        v /= 100;
+        rev[n++] = kPairs[2 * r + 1];
+        rev[n++] = kPairs[2 * r];
+    }
+    if (v >= 10) {
+        rev[n++] = kPairs[2 * v + 1];
+        rev[n++] = kPairs[2 * v];
+    } else {
+        rev[n++] = static_cast<char>('0' + v);
+    }
+    while (n < decimals + 1) rev[n++] = '0';
     char* p = out;
     if (std::signbit(x)) *p++ = '-';
-    const std::uint64_t scale = kPow10i[decimals];
-    p += put_uint(p, k / scale);
+    for (int i = n - 1; i >= decimals; --i) *p++ = rev[i];
     if (decimals > 0) {
         *p++ = '.';
-        std::uint64_t rem = k % scale;
-        for (int i = decimals - 1; i >= 0; --i) {
-            p[i] = static_cast<char>('0' + rem % 10);
-            rem /= 10;
-        }
-        p += decimals;
+        for (int i = decimals - 1; i >= 0; --i) *p++ = rev[i];
     }
     if (as_read) *as_read = std::copysign(static_cast<double>(k) / p10, x);
     return static_cast<int>(p - out);

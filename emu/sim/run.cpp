@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -76,6 +78,28 @@ struct RunControl : sc_core::sc_module {
 
 double us(const sc_time& t) { return t.to_seconds() * 1e6; }
 
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Wall and CPU time of a part of the run, summed over its laps (timing.json): on this shared
+// machine the wall time of a step waits for the CPU, its CPU time does not.
+struct Cost {
+    double wall_s = 0, cpu_s = 0;
+    struct Lap {
+        explicit Lap(Cost& c) : into(c) {}
+        Lap(const Lap&) = delete;
+        Lap& operator=(const Lap&) = delete;
+        Cost& into;
+        std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();
+        std::clock_t cpu0 = std::clock();
+        ~Lap() {
+            into.wall_s += seconds_since(wall0);
+            into.cpu_s += static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+        }
+    };
+};
+
 // When the PC has sent its last host entry, seconds: entries go out back to back, an entry due
 // while earlier bytes are still going out waits for them (board/serial_peer), 10 bit times a
 // byte (8N1 at device.pc.baud).
@@ -138,6 +162,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
 
     // sc_stop() at the end of the run is the plan, not news.
     sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+    const double setup_s = seconds_since(wall0);  // the firmware module loaded, the board built
     sc_core::sc_start();
     const sc_time t_end = sc_core::sc_time_stamp();
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -174,6 +199,8 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     s["findings"] = findings_json(diag);
 
     // The files first: the PC side and the plots read them from the staging folder.
+    Cost files;  // writing the outputs the PC side does not make (truth.csv included)
+    std::optional<Cost::Lap> files_lap(std::in_place, files);
     board->write_files(staging_dir, t_end);
     {
         std::ofstream f(staging_dir + "/uart.bin", std::ios::binary);
@@ -184,7 +211,25 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
         r.vcd_path = staging_dir + "/trace.vcd";
         vcd.write(r.vcd_path, t_end);
     }
-    const auto pc0 = std::chrono::steady_clock::now();
+    // truth.csv is written when the PC side first asks for it, keeping the rows it needs in
+    // memory (no reading of the text back), or after it, if it did not ask.
+    bool truth_written = false;
+    host::TruthTable truth;
+    files_lap.reset();
+    Cost truth_in_pc;  // the part of the PC side's time that wrote truth.csv
+    host::RunInMemory mem;
+    mem.uart = &r.uart;
+    mem.flash = board->flash_image();
+    mem.truth = [&](double keep_to_s) -> const host::TruthTable& {
+        if (!truth_written) {
+            const Cost::Lap lap{truth_in_pc};
+            truth_written = true;
+            board->write_truth(staging_dir, t_end, &truth, keep_to_s);
+        }
+        return truth;
+    };
+    Cost pc;  // the PC side (decode, fuse, score) and the plots
+    std::optional<Cost::Lap> pc_lap(std::in_place, pc);
     if (spec.board == BoardKind::imu && spec.analysis) {
         host::PipelineOptions po = spec.pipeline;
         if (cs.isr.count("T1")) {
@@ -193,7 +238,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
             for (std::size_t i = 1; i < f.size(); ++i) po.restart_first_tick_s.push_back(f[i].to_seconds());
         }
         try {
-            const auto pj = host::run_pipeline(staging_dir, po);
+            const auto pj = host::run_pipeline(staging_dir, po, &mem);
             for (const auto& [k, v] : pj.items()) s[k] = v;
         } catch (const std::exception& e) {
             // The run's own outputs stand; the PC side says what it could not do.
@@ -201,6 +246,14 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
             std::fprintf(stderr, "emu: the PC side (decode, fuse, score) failed: %s\n", e.what());
         }
     }
+    pc_lap.reset();
+    if (!truth_written) {
+        const Cost::Lap lap{files};
+        truth_written = true;
+        board->write_truth(staging_dir, t_end, nullptr, 0);
+    }
+    truth = host::TruthTable{};  // the PC side is done with it
+    pc_lap.emplace(pc);
     if (spec.plots) {
         try {
             const auto rep = host::make_plots(staging_dir, staging_dir + "/plots");
@@ -210,7 +263,11 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
             std::fprintf(stderr, "emu: --plots: %s\n", e.what());
         }
     }
-    const double pc_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pc0).count();
+    pc_lap.reset();
+    pc.wall_s -= truth_in_pc.wall_s;
+    pc.cpu_s -= truth_in_pc.cpu_s;
+    files.wall_s += truth_in_pc.wall_s;
+    files.cpu_s += truth_in_pc.cpu_s;
 
     s["checks"] = evaluate_checks(s, spec.expect, spec.inclination_beats);
     bool checks_pass = true;
@@ -227,7 +284,11 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
                 {"fast_forwards", cs.fast_forwards},
                 {"kernel_syncs", cs.syncs},
                 {"loop_periods_skipped", m->cpu.loops_skipped()},  // docs/performance.md, issue #12
-                {"pc_wall_time_s", pc_wall_s}};
+                {"pc_wall_time_s", pc.wall_s},
+                {"pc_cpu_time_s", pc.cpu_s},
+                {"setup_wall_time_s", setup_s},
+                {"files_wall_time_s", files.wall_s},
+                {"files_cpu_time_s", files.cpu_s}};
     {
         std::ofstream f(staging_dir + "/summary.json");
         f << s.dump(2) << "\n";

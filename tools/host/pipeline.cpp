@@ -1,6 +1,7 @@
 #include "tools/host/pipeline.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <optional>
@@ -15,6 +16,7 @@
 #include "tools/host/metrics.hpp"
 #include "tools/host/motion_params.hpp"
 #include "tools/host/orientation.hpp"
+#include "tools/host/truth_table.hpp"
 
 namespace emu::host {
 
@@ -22,10 +24,17 @@ namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
 DecodedLog decode_run_source(const std::string& dir, const std::string& source, std::string& used) {
+    return decode_run_source(dir, source, used, nullptr, nullptr);
+}
+
+DecodedLog decode_run_source(const std::string& dir, const std::string& source, std::string& used,
+                             const std::vector<std::uint8_t>* uart_bytes, const std::vector<std::uint8_t>* flash_bytes) {
     const fs::path uart = fs::path(dir) / "uart.bin", flash = fs::path(dir) / "flash.bin";
     if (source == "uart" || source == "auto") {
-        if (fs::exists(uart)) {
-            const auto bytes = read_file_bytes(uart.string());
+        if (uart_bytes || fs::exists(uart)) {
+            std::vector<std::uint8_t> read;
+            if (!uart_bytes) read = read_file_bytes(uart.string());
+            const auto& bytes = uart_bytes ? *uart_bytes : read;
             try {
                 DecodedLog log = decode_uart(bytes);
                 const bool complete = !log.transfers.empty() && log.transfers.back().complete;
@@ -41,6 +50,7 @@ DecodedLog decode_run_source(const std::string& dir, const std::string& source, 
         }
     }
     used = "flash.bin";
+    if (flash_bytes) return decode_flash(*flash_bytes);
     return decode_flash(read_file_bytes(flash.string()));
 }
 
@@ -58,6 +68,7 @@ double offset_from_interrupt(double interrupt_truth_s, const DecodedLog& log, st
 
 std::vector<ImuSeries> split_segments(const ImuSeries& imu, const DecodedLog& log) {
     std::vector<ImuSeries> parts(std::max<std::size_t>(1, log.segments.size()));
+    if (parts.size() == 1) parts.front().samples.reserve(imu.samples.size());
     std::size_t k = 0;
     for (const auto& s : imu.samples) {
         while (k + 1 < log.segments.size() && s.t_s >= log.tick_time_s(log.segments[k + 1].first_tick) - kTickPeriod_s) ++k;
@@ -72,20 +83,48 @@ std::vector<ImuSeries> place_segments(const std::vector<ImuSeries>& parts, const
                                                 offsets_s.size()));
     std::vector<ImuSeries> placed;
     double last_t = -std::numeric_limits<double>::infinity();
+    placed.reserve(parts.size());
     for (std::size_t i = 0; i < parts.size(); ++i) {
-        ImuSeries sh = shift_time(parts[i], offsets_s[i]);
-        if (i > 0) {  // rows stay in time order: drop those not later than the rows kept so far
-            ImuSeries kept = sh;
-            kept.samples.clear();
-            for (const auto& x : sh.samples)
-                if (x.t_s > last_t) kept.samples.push_back(x);
-            sh = kept;
+        // Shifted (shift_time's sum) and, after the first, only the rows later than those kept
+        // so far, so that the rows stay in time order: one copy of the rows, not three.
+        ImuSeries sh;
+        sh.samples.reserve(parts[i].samples.size());
+        for (const auto& x : parts[i].samples) {
+            ImuSample y = x;
+            y.t_s += offsets_s[i];
+            if (i == 0 || y.t_s > last_t) sh.samples.push_back(y);
         }
         if (!sh.samples.empty()) last_t = sh.samples.back().t_s;
-        placed.push_back(sh);
+        placed.push_back(std::move(sh));
     }
     return placed;
 }
+
+namespace {
+
+// fuse_segments on the segments as they lie one after the other in `rows` (segment i ends
+// before ends[i]): the rows of one segment are fused as they are, several are copied one at a
+// time (the pipeline holds the rows once, not once more as segments).
+std::vector<OrientationSample> fuse_placed(const ImuSeries& rows, const std::vector<std::size_t>& ends,
+                                           const std::string& filter, const FilterParams& params, const Mount& mount) {
+    const FilterParams p = without_gyro_delay(filter, params);
+    if (ends.size() == 1) return rows.samples.size() < 2 ? std::vector<OrientationSample>{} : fuse(rows, filter, p, mount);
+    std::vector<OrientationSample> all;
+    std::size_t begin = 0;
+    for (const std::size_t end : ends) {
+        if (end - begin >= 2) {
+            ImuSeries part;
+            part.samples.assign(rows.samples.begin() + static_cast<std::ptrdiff_t>(begin),
+                                rows.samples.begin() + static_cast<std::ptrdiff_t>(end));
+            const auto e = fuse(part, filter, p, mount);
+            all.insert(all.end(), e.begin(), e.end());
+        }
+        begin = end;
+    }
+    return all;
+}
+
+}  // namespace
 
 std::vector<OrientationSample> fuse_segments(const std::vector<ImuSeries>& segments, const std::string& filter,
                                              const FilterParams& params, const Mount& mount) {
@@ -128,10 +167,17 @@ const std::vector<std::string>& baseline_filters() {
     return names;
 }
 
-Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
+namespace {
+
+// run_pipeline with the truth either from `truth_rows` (emu run: in memory, possibly only its
+// first rows; the end of the truth any step asked about goes into `asked_to_s`) or, null, from
+// DIR/truth.csv.
+Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemory* mem, const TruthRows* truth_rows,
+              double& asked_to_s) {
     Json pc = Json::object();
     std::string used;
-    const DecodedLog log = decode_run_source(dir, o.source, used);
+    const DecodedLog log =
+        decode_run_source(dir, o.source, used, mem ? mem->uart : nullptr, mem ? mem->flash : nullptr);
     pc["source"] = used;
     pc["ticks"] = log.tick_count();
     pc["clean"] = log.clean();
@@ -172,19 +218,41 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
 
     // On the truth's clock (align.hpp), so that every later file compares row by row.
     const std::string truth_csv = (fs::path(dir) / "truth.csv").string();
-    const bool have_truth = fs::exists(truth_csv);
-    // Read once: the clock alignment, the orientation score and the motion score all use it.
-    CsvTable truth_table;
-    if (have_truth) truth_table = read_csv(truth_csv);
     // Until 2026-12-23 this subtracted one tick period less: every still run (night_sleep) was
     // scored 0.1 s late, which cost it 0.1 s × the rate of each turn in the bed.
     const bool any_tick = !log.gyro.ticks.empty() || !log.accel.ticks.empty();
     const double fallback = any_tick ? offset_from_interrupt(o.fallback_offset_s, log, log.first_tick) : o.fallback_offset_s;
-    RateTruth rt;
-    if (have_truth) rt = rate_truth(truth_table);
+    std::vector<ImuSeries> parts = split_segments(imu, log);
+    // The truth, read once: the clock alignment, the orientation score and the motion score all
+    // use it. In memory (emu run), only up to well past the decoded data's end: its times plus
+    // the largest shift the alignment may give them (each restart's search adds at most
+    // kMaxRestartGap_s), with a margin; `asked_to_s` then records how far each step looked.
+    const TruthTable* truth = nullptr;
+    TruthTable read;   // from the file: the attitude and motion columns converted where used, as always
+    CsvTable table;
+    if (truth_rows) {
+        double shift = std::abs(fallback) + 1.0;
+        for (const double t : o.restart_first_tick_s) shift = std::max(shift, std::abs(t) + 1.0);
+        shift += kMaxRestartGap_s * static_cast<double>(parts.size());
+        truth = &(*truth_rows)(imu.samples.back().t_s + shift + 60.0);
+    } else if (fs::exists(truth_csv)) {
+        table = read_csv(truth_csv);
+        read.path = truth_csv;
+        read.rate = rate_truth(table);
+        read.rows_in_file = read.rows_kept = table.rows.size();
+        truth = &read;
+    }
+    const bool have_truth = truth != nullptr;
+    // How far after the data the steps below look into the truth: the correlation's window
+    // (the segment's rows, shifted by at most guess + lag) and a restart's gap search.
+    const auto asked = [&asked_to_s](double t_s) { asked_to_s = std::max(asked_to_s, t_s); };
+    const RateTruth empty_rate;
+    const RateTruth& rt = have_truth ? truth->rate : empty_rate;
     TimeOffset off{fallback, std::nan(""), false};
-    const std::vector<ImuSeries> parts = split_segments(imu, log);
-    if (have_truth) off = estimate_time_offset(parts.front(), rt, fallback);
+    if (have_truth) {
+        if (!parts.front().samples.empty()) asked(parts.front().samples.back().t_s + fallback + 0.5);
+        off = estimate_time_offset(parts.front(), rt, fallback);
+    }
     pc["time_offset_s"] = off.offset_s;
     pc["time_offset_from"] = off.from_correlation ? "gyro correlation" : "first Timer1 interrupt";
     pc["time_offset_corr"] = number_or_null(off.corr);
@@ -215,11 +283,14 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
                 so = TimeOffset{guess, std::nan(""), false};
                 if (have_truth && !parts[i].samples.empty() && !rt.t_s.empty()) {
                     // Within 0.15 s of it (the ISR's phase, the sensors' start): no stride to confuse.
+                    asked(parts[i].samples.back().t_s + guess + 0.15);
                     const TimeOffset c = estimate_time_offset(parts[i], rt, guess, 0.15, kSegmentAnalysis_s);
                     if (c.from_correlation) so = c;
                 }
             } else if (have_truth && !parts[i].samples.empty() && !rt.t_s.empty()) {
                 // The gap is at least 0 and at most what is left of the truth after the segment's start.
+                asked(parts[i].samples.front().t_s + prev + kMaxRestartGap_s);
+                asked(parts[i].samples.back().t_s + prev + kMaxRestartGap_s + 0.5);
                 const double g = std::min(kMaxRestartGap_s, rt.t_s.back() - (parts[i].samples.front().t_s + prev));
                 if (g > 0) {
                     so = estimate_time_offset(parts[i], rt, prev + 0.5 * (g - 0.5), 0.5 * (g + 0.5), kSegmentAnalysis_s);
@@ -241,9 +312,24 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
     }
     pc["segments"] = segs;
     // Each segment on the truth's clock, for fusing apart; imu.csv is all of them in one.
-    const std::vector<ImuSeries> shifted = place_segments(parts, offsets);
-    imu.samples.clear();
-    for (const auto& part : shifted) imu.samples.insert(imu.samples.end(), part.samples.begin(), part.samples.end());
+    std::vector<std::size_t> ends;  // where each placed segment ends in imu
+    {
+        std::vector<ImuSeries> shifted = place_segments(parts, offsets);
+        parts.clear();
+        parts.shrink_to_fit();
+        imu.samples.clear();
+        if (shifted.size() == 1) {
+            imu.samples = std::move(shifted.front().samples);
+            ends.push_back(imu.samples.size());
+        } else {
+            for (const auto& part : shifted) {
+                imu.samples.insert(imu.samples.end(), part.samples.begin(), part.samples.end());
+                ends.push_back(imu.samples.size());
+            }
+        }
+    }
+    // The scores below look at the truth where the estimates are: within the rows' times.
+    if (!imu.samples.empty()) asked(imu.samples.back().t_s);
     write_imu_csv((fs::path(dir) / "imu.csv").string(), imu);
     // A sensor without a sample (its imu.csv columns are nan): nothing to fuse.
     if (log.accel.sample_count() == 0 || log.gyro.sample_count() == 0) {
@@ -255,30 +341,36 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
 
     // Each segment is fused on its own: across a restart nothing is known of the motion, so a
     // filter starts again from the accelerometer's tilt rather than integrate over the hole.
-    const auto est = fuse_segments(shifted, o.filter, o.params, o.mount);
+    const auto est = fuse_placed(imu, ends, o.filter, o.params, o.mount);
     const bool p_trace = find_filter(o.filter).has_p_trace;
     write_orientation_csv((fs::path(dir) / "orientation.csv").string(), est, p_trace);
-    // The baselines, at their defaults, on the same segments: the gyro alone is also a file
-    // (for the plots); every one is scored below as the main filter is.
-    std::vector<std::vector<OrientationSample>> baselines;
-    for (const auto& b : baseline_filters()) baselines.push_back(fuse_segments(shifted, b, FilterParams{}, o.mount));
-    write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), baselines.front(), false);  // "gyro"
+    // The baselines, at their defaults, on the same segments, one at a time: the gyro alone is
+    // also a file (for the plots), written before any score (a score that throws, no overlap
+    // with the truth, leaves the files written as before); every one is scored as the main
+    // filter is.
+    const auto& names = baseline_filters();
+    // gyro_est: the gyro's estimate, then each later baseline's in turn.
+    std::vector<OrientationSample> gyro_est = fuse_placed(imu, ends, names.front(), FilterParams{}, o.mount);
+    write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), gyro_est, false);  // "gyro"
     pc["filter"] = o.filter;
     out["pc"] = pc;
-
+    Json sc, bj = Json::object();
     if (have_truth) {
-        const TruthSeries truth = truth_series(truth_table);
-        Json sc = score_json(score_orientation(est, truth, o.score_from_s));
+        if (!truth_rows) read.attitude = truth_series(table);
+        sc = score_json(score_orientation(est, truth->attitude, o.score_from_s));
+        for (std::size_t i = 0; i < names.size(); ++i) {
+            if (i > 0) gyro_est = fuse_placed(imu, ends, names[i], FilterParams{}, o.mount);  // the next one
+            const Json b = score_json(score_orientation(gyro_est, truth->attitude, o.score_from_s));
+            bj[names[i]] = {{"inclination_rmse_deg", b["orientation"]["inclination_rmse_deg"]},
+                            {"roll_rmse_deg", b["orientation"]["roll"]["rmse_deg"]},
+                            {"pitch_rmse_deg", b["orientation"]["pitch"]["rmse_deg"]}};
+        }
+    }
+    gyro_est = {};
+    if (have_truth) {
         Json orientation = sc["orientation"];
         orientation["filter"] = o.filter;
         orientation["samples"] = sc["samples"];
-        Json bj = Json::object();
-        for (std::size_t i = 0; i < baselines.size(); ++i) {
-            const Json b = score_json(score_orientation(baselines[i], truth, o.score_from_s));
-            bj[baseline_filters()[i]] = {{"inclination_rmse_deg", b["orientation"]["inclination_rmse_deg"]},
-                                         {"roll_rmse_deg", b["orientation"]["roll"]["rmse_deg"]},
-                                         {"pitch_rmse_deg", b["orientation"]["pitch"]["rmse_deg"]}};
-        }
         orientation["baselines"] = bj;
         out["orientation"] = orientation;
     }
@@ -289,11 +381,28 @@ Json run_pipeline(const std::string& dir, const PipelineOptions& o) {
         const auto motion = motion_parameters(imu, est, mo);
         write_motion_csv((fs::path(dir) / "motion.csv").string(), motion);
         if (have_truth) {
-            const Json m = score_motion(motion, truth_motion(truth_table), mo);
+            if (!truth_rows) read.motion = truth_motion(table);
+            const Json m = score_motion(motion, truth->motion, mo);
             out["motion"] = m.contains("motion") ? m["motion"] : m;
         }
     }
     return out;
+}
+
+}  // namespace
+
+Json run_pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemory* mem) {
+    const TruthRows* truth_rows = mem && mem->truth ? &mem->truth : nullptr;
+    double asked_to_s = -std::numeric_limits<double>::infinity();
+    Json out = pipeline(dir, o, mem, truth_rows, asked_to_s);
+    if (!truth_rows) return out;
+    // Rows left out of the memory can have changed nothing only if every step looked well
+    // before the last row kept (a second to spare for the interpolation's neighbours); else the
+    // whole file, as without the memory (never seen: the margin above is generous).
+    if (asked_to_s == -std::numeric_limits<double>::infinity()) return out;  // it needed no truth
+    const TruthTable& t = (*truth_rows)(-std::numeric_limits<double>::infinity());
+    if (t.complete() || asked_to_s + 1.0 < t.kept_to_s()) return out;
+    return pipeline(dir, o, mem, nullptr, asked_to_s);
 }
 
 }  // namespace emu::host

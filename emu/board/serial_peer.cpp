@@ -106,10 +106,43 @@ void SerialPeer::uart_frame(const emu::UartFrame& f) {
     if (on_byte) on_byte(b);
 }
 
-std::vector<std::uint8_t> SerialPeer::received_bytes() const {
+std::vector<std::uint8_t> SerialPeer::received_bytes() const { return received_.data_bytes(); }
+
+void SerialPeer::ReceivedLog::push_back(const Byte& b) {
+    const sc_core::sc_time::value_type t = b.t.value();
+    codes_.push_back(static_cast<std::uint16_t>((b.data & 0x1FF) | (b.framing_error ? 1u << 9 : 0u) |
+                                                (b.parity_error ? 1u << 10 : 0u) | (b.is_break ? 1u << 11 : 0u)));
+    const std::size_t i = codes_.size() - 1;
+    if (!runs_.empty()) {
+        Run& r = runs_.back();
+        const std::size_t n = i - r.first;  // bytes in the run so far
+        if (n == 1 && t > r.t0) {
+            r.step = t - r.t0;
+            return;
+        }
+        if (n > 1 && t == r.t0 + r.step * n) return;
+    }
+    runs_.push_back(Run{i, t});
+}
+
+SerialPeer::Byte SerialPeer::ReceivedLog::operator[](std::size_t i) const {
+    // The last run that starts at or before i.
+    const auto it = std::upper_bound(runs_.begin(), runs_.end(), i, [](std::size_t k, const Run& r) { return k < r.first; });
+    const Run& r = *(it - 1);
+    const std::uint16_t c = codes_[i];
+    Byte b;
+    b.t = sc_core::sc_time::from_value(r.t0 + r.step * (i - r.first));
+    b.data = c & 0x1FF;
+    b.framing_error = c & (1u << 9);
+    b.parity_error = c & (1u << 10);
+    b.is_break = c & (1u << 11);
+    return b;
+}
+
+std::vector<std::uint8_t> SerialPeer::ReceivedLog::data_bytes() const {
     std::vector<std::uint8_t> out;
-    out.reserve(received_.size());
-    for (const auto& b : received_) out.push_back(static_cast<std::uint8_t>(b.data));
+    out.reserve(codes_.size());
+    for (const std::uint16_t c : codes_) out.push_back(static_cast<std::uint8_t>(c));
     return out;
 }
 

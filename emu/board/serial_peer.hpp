@@ -37,6 +37,39 @@ public:
         bool is_break = false;
     };
 
+    // Every byte received, held compactly: a full_flash transfer is 7.7 M bytes, which as one
+    // Byte each (16 bytes) was the largest single holder of that run's memory. Data and flags
+    // take two bytes per byte; the times are runs of frames that follow one another at one
+    // spacing (a back-to-back transfer is one run), exact in the kernel's integer time units.
+    class ReceivedLog {
+    public:
+        void push_back(const Byte& b);
+        std::size_t size() const { return codes_.size(); }
+        bool empty() const { return codes_.empty(); }
+        Byte operator[](std::size_t i) const;
+        Byte back() const { return (*this)[codes_.size() - 1]; }
+        std::vector<std::uint8_t> data_bytes() const;  // the low 8 bits of each, in order
+        // In order, each Byte made on the fly (for range-for).
+        struct const_iterator {
+            const ReceivedLog* log;
+            std::size_t i;
+            Byte operator*() const { return (*log)[i]; }
+            const_iterator& operator++() { return ++i, *this; }
+            bool operator!=(const const_iterator& o) const { return i != o.i; }
+        };
+        const_iterator begin() const { return {this, 0}; }
+        const_iterator end() const { return {this, codes_.size()}; }
+
+    private:
+        struct Run {
+            std::size_t first;               // index of its first byte
+            sc_core::sc_time::value_type t0;  // that byte's time
+            sc_core::sc_time::value_type step = 0;  // the spacing (0 while the run has one byte)
+        };
+        std::vector<std::uint16_t> codes_;  // data (9 bits) | framing << 9 | parity << 10 | break << 11
+        std::vector<Run> runs_;
+    };
+
     SC_HAS_PROCESS(SerialPeer);
     // mcu_tx: the net the MCU transmits on (the peer listens); mcu_rx: the net the MCU receives
     // on (the peer sends). UartLines are attached to them if they have none.
@@ -57,7 +90,7 @@ public:
     std::uint64_t bytes_sent() const { return sent_; }
 
     // Everything received, in order.
-    const std::vector<Byte>& received() const { return received_; }
+    const ReceivedLog& received() const { return received_; }
     // When the last byte arrived, seconds; -1 before the first.
     double last_received_s() const { return received_.empty() ? -1.0 : received_.back().t.to_seconds(); }
     std::vector<std::uint8_t> received_bytes() const;  // data only (low 8 bits)
@@ -93,7 +126,7 @@ private:
     sc_core::sc_event next_;
     std::uint64_t sent_ = 0;
 
-    std::vector<Byte> received_;
+    ReceivedLog received_;
     std::uint64_t framing_errors_ = 0, parity_errors_ = 0, breaks_ = 0;
 };
 

@@ -54,8 +54,11 @@ public:
         const auto& rx = board_.pc->received();
         std::string tail;
         const double since_s = std::max(last_t_request_s_, board_.pc->last_received_s());
-        for (auto it = rx.rbegin(); it != rx.rend() && tail.size() < 5 && it->t.to_seconds() >= last_t_request_s_; ++it)
-            tail.insert(tail.begin(), static_cast<char>(it->data));
+        for (std::size_t i = rx.size(); i-- > 0 && tail.size() < 5;) {
+            const auto b = rx[i];
+            if (b.t.to_seconds() < last_t_request_s_) break;
+            tail.insert(tail.begin(), static_cast<char>(b.data));
+        }
         if (tail == "END\r\n") return false;
         return now.to_seconds() - since_s < 2.0;
     }

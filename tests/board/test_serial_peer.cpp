@@ -100,3 +100,35 @@ TEST_CASE("serial_peer: records bytes with their time, and counts framing errors
         CHECK(pc.received_bytes() == std::vector<std::uint8_t>{'r', 0x00});
     });
 }
+
+TEST_CASE("serial_peer: the received log gives back every byte's time, data and flags exactly, however spaced") {
+    // Runs of equal spacing are stored as one (a back-to-back transfer); the times below break
+    // runs after one, two and many bytes, repeat a time and go back to an earlier spacing.
+    SerialPeer::ReceivedLog log;
+    std::vector<SerialPeer::Byte> in;
+    const std::vector<double> t_us = {10, 114.2, 218.4, 322.6, 426.8, 500, 501, 502, 502, 700, 804.2, 908.4, 1e6, 2e6};
+    for (std::size_t i = 0; i < t_us.size(); ++i) {
+        SerialPeer::Byte b;
+        b.t = sc_time(t_us[i], SC_US);
+        b.data = static_cast<std::uint16_t>((i * 37 + 5) & 0x1FF);  // 9-bit frames too
+        b.framing_error = i % 3 == 0;
+        b.parity_error = i % 4 == 1;
+        b.is_break = i == 7;
+        in.push_back(b);
+        log.push_back(b);
+    }
+    REQUIRE(log.size() == in.size());
+    for (std::size_t i = 0; i < in.size(); ++i) {
+        INFO("byte ", i);
+        const SerialPeer::Byte b = log[i];
+        CHECK(b.t == in[i].t);
+        CHECK(b.data == in[i].data);
+        CHECK(b.framing_error == in[i].framing_error);
+        CHECK(b.parity_error == in[i].parity_error);
+        CHECK(b.is_break == in[i].is_break);
+    }
+    CHECK(log.back().t == in.back().t);
+    const std::vector<std::uint8_t> data = log.data_bytes();
+    REQUIRE(data.size() == in.size());
+    for (std::size_t i = 0; i < in.size(); ++i) CHECK(data[i] == static_cast<std::uint8_t>(in[i].data));
+}

@@ -173,8 +173,18 @@ private:
     mutable std::size_t min_index_ = 0;
     void refresh_step(std::size_t i) const {
         const sc_core::sc_time t = ctx_.cpu_stepped[i]->next_step();
-        if (t != next_steps_[i]) {
-            next_steps_[i] = t;
+        if (t == next_steps_[i]) return;
+        next_steps_[i] = t;
+        if (!min_valid_) return;
+        // Kept exact without a scan where the answer is known: the earliest is the lowest
+        // index among the smallest times (what earliest_peripheral_slow finds). An entry
+        // that becomes earlier than the minimum, or as early at a lower index, is the new
+        // one; the minimum's own entry moving later needs the scan; any other change leaves
+        // the minimum as it is.
+        if (t < min_at_ || (t == min_at_ && i < min_index_)) {
+            min_at_ = t;
+            min_index_ = i;
+        } else if (i == min_index_) {
             min_valid_ = false;
         }
     }

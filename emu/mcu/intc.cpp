@@ -111,7 +111,13 @@ const IrqInfo* Intc::info(int irq) const {
 }
 
 void Intc::raise(int irq, const sc_core::sc_time& t) {
-    ifs_[irq / 16]->value |= static_cast<std::uint16_t>(1u << (irq % 16));
+    Sfr& ifs = *ifs_[irq / 16];
+    const auto bit = static_cast<std::uint16_t>(1u << (irq % 16));
+    // Already set (a polling driver never clears MI2CxIF / SPIxIF): IFS, and so pending_,
+    // pending_since_, best_ and the request event, stay exactly as update() left them at the
+    // last change of IFS, IEC or IPC (each of which calls update()): nothing to recompute.
+    if (ifs.value & bit) return;
+    ifs.value |= bit;
     update(t);
 }
 

@@ -106,7 +106,7 @@ bool SfrFile::check_address(std::uint16_t address, const sc_core::sc_time& t, co
     return true;
 }
 
-std::uint16_t SfrFile::read(std::uint16_t address, const sc_core::sc_time& t) {
+std::uint16_t SfrFile::read_slow(std::uint16_t address, const sc_core::sc_time& t) {
     if (!check_address(address, t, "read")) return 0;
     Sfr* r = regs_[address >> 1].get();
     if (!r) {
@@ -116,12 +116,12 @@ std::uint16_t SfrFile::read(std::uint16_t address, const sc_core::sc_time& t) {
                           : fmt::format("read of 0x{:04X}: the PIC24FJ64GB004 has no SFR there; it reads 0", address));
         return 0;
     }
-    const std::uint16_t v = r->on_read ? r->on_read(t) : r->value;
-    return v & r->implemented;
+    return read_declared(*r, t);
 }
 
 void SfrFile::write(std::uint16_t address, std::uint16_t data, std::uint16_t mask, const sc_core::sc_time& t) {
-    if (!check_address(address, t, "write")) return;
+    // check_address fails (and reports) only for these: test them inline first.
+    if (((address & 1) || address >= 0x800) && !check_address(address, t, "write")) return;
     Sfr* r = regs_[address >> 1].get();
     if (!r) {
         const char* dev = device_name(address);

@@ -69,7 +69,13 @@ public:
 
     // A word access by the CPU. mask = the bits the instruction writes (0xFFFF for MOV,
     // one bit for BSET/BCLR).
-    std::uint16_t read(std::uint16_t address, const sc_core::sc_time& t);
+    // The common case inline (an even address of a declared register: every access the
+    // firmware's drivers make); the odd, out-of-range and undeclared cases, which report a
+    // finding, go through read_slow with the same result as before.
+    std::uint16_t read(std::uint16_t address, const sc_core::sc_time& t) {
+        Sfr* r = (address & 1) || address >= 0x800 ? nullptr : regs_[address >> 1].get();
+        return r ? read_declared(*r, t) : read_slow(address, t);
+    }
     void write(std::uint16_t address, std::uint16_t data, std::uint16_t mask, const sc_core::sc_time& t);
     bool time_varying(std::uint16_t address) const;
 
@@ -80,6 +86,11 @@ public:
     static std::string name_of(std::uint16_t address);
 
 private:
+    static std::uint16_t read_declared(Sfr& r, const sc_core::sc_time& t) {
+        const std::uint16_t v = r.on_read ? r.on_read(t) : r.value;
+        return v & r.implemented;
+    }
+    std::uint16_t read_slow(std::uint16_t address, const sc_core::sc_time& t);
     bool check_address(std::uint16_t address, const sc_core::sc_time& t, const char* what);
 
     Diagnostics& diag_;

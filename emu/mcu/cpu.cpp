@@ -333,7 +333,11 @@ sc_time Cpu::time_to_next_boundary() const {
 void Cpu::sync_if_due() {
     // Also at each quantum: a loop with no SFR traffic must still let the kernel reach the
     // end of the run (DESIGN.md, Time: "a quantum boundary").
-    if (!ctx_.cpu_stepped.empty()) step_peripherals();
+    if (!ctx_.cpu_stepped.empty()) {
+        // step_peripherals' own first test, inline: at most boundaries no step is due yet.
+        sc_time at;
+        if (earliest_peripheral(at) && at <= local_time()) step_peripherals();
+    }
     if (offset_ >= quantum_ || time_to_pending_activity() <= offset_) sync();
 }
 
@@ -345,7 +349,8 @@ void Cpu::instruction_boundary() {
         ctx_.intc.set_disi_status(false);
     }
     if (reset_pending_) throw ResetRequest{};
-    take_interrupts();
+    // take_interrupts' own first test, inline: nothing pending and enabled at most boundaries.
+    if (ctx_.intc.highest().priority > 0) take_interrupts();
 }
 
 void Cpu::take_interrupts() {
@@ -468,7 +473,7 @@ void Cpu::api_write(std::uint16_t address, std::uint16_t value, std::uint16_t ma
     ctx_.sfrs.write(address, value, mask, local_time());
     accessed(address);  // as in api_read
     // An instruction that enables a pending source or lowers the IPL lets it in right after.
-    take_interrupts();
+    if (ctx_.intc.highest().priority > 0) take_interrupts();  // as in instruction_boundary
     if (!ctx_.cpu_stepped.empty()) note_access(true, address, value, mask, nullptr, stats_.fast_forwards);
 }
 
@@ -517,17 +522,15 @@ void Cpu::api_cycles(std::uint32_t count) {
     instruction_boundary();
 }
 
-void Cpu::note_access(bool write, std::uint16_t address, std::uint16_t value, std::uint16_t mask,
-                      const void* site, std::uint64_t ff_before) {
+void Cpu::note_access_loop(bool write, std::uint16_t address, std::uint16_t value, std::uint16_t mask,
+                           const void* site, std::uint64_t ff_before) {
     // A poll loop of several accesses (write SPIxBUF, poll SPIxSTAT, read SPIxBUF) is found as
     // accesses equal to the one L before, at the same distance in time, L = 2..kLoopMax.
-    if (address >= sizeof loop_sfr_ || !loop_sfr_[address]) {
-        break_loop();  // a loop the skip can take touches only one peripheral's registers
-        return;
-    }
-    const int k = static_cast<int>(history_n_ % kHistory);
+    // (note_access has already checked that the address is one a loop skip can take.)
+    const unsigned k = static_cast<unsigned>(history_n_ % kHistory);
     Access& a = history_[k];
-    a = {write, address, value, mask, site, local_time(), static_cast<std::uint32_t>(stats_.fast_forwards - ff_before),
+    const std::uint64_t t_ps = local_time().value();  // times as integer ps: cheaper to compare
+    a = {write, address, value, mask, site, t_ps, static_cast<std::uint32_t>(stats_.fast_forwards - ff_before),
          (std::uint64_t{write} << 48) | (std::uint64_t{address} << 32) | (std::uint64_t{mask} << 16) | value};
     ++history_n_;
     int found = 0;
@@ -536,12 +539,12 @@ void Cpu::note_access(bool write, std::uint16_t address, std::uint16_t value, st
             run_[len] = 0;
             continue;
         }
-        const Access& b = history_[(static_cast<unsigned>(k) + kHistory - len) % kHistory];
+        const Access& b = history_[(k + kHistory - len) % kHistory];
         if (a.key != b.key || a.site != b.site) {
             run_[len] = 0;
             continue;
         }
-        const sc_time period = a.t - b.t;
+        const std::uint64_t period = a.t_ps - b.t_ps;
         if (run_[len] > 0 && period == run_period_[len]) {
             ++run_[len];
         } else {
@@ -564,15 +567,15 @@ void Cpu::try_skip_loop(int len) {
     const sc_time t = local_time();
     if (disi_active_ || t < disi_until_) return;
     if (ctx_.intc.highest().priority > ipl()) return;
-    const sc_time period = run_period_[len];
-    if (period == SC_ZERO_TIME) return;
+    if (run_period_[len] == 0) return;
+    const sc_time period = sc_time::from_value(run_period_[len]);
     const int k = static_cast<int>((history_n_ - 1) % kHistory);
     CpuStepped::LoopAccess loop[kLoopMax];
     std::uint32_t ffs = 0;
     CpuStepped* owner = nullptr;
     for (int i = 0; i < len; ++i) {
         const Access& a = history_[(k + kHistory - (len - 1 - i)) % kHistory];
-        loop[i] = {a.write, a.address, a.value, a.mask, a.t};
+        loop[i] = {a.write, a.address, a.value, a.mask, sc_time::from_value(a.t_ps)};
         ffs += a.fast_forwards;
         if (i == 0) {
             for (CpuStepped* p : ctx_.cpu_stepped)

@@ -226,7 +226,7 @@ private:
         bool write;
         std::uint16_t address, value, mask;
         const void* site;
-        sc_core::sc_time t;  // local time after the access
+        std::uint64_t t_ps;  // local time after the access
         std::uint32_t fast_forwards;  // poll fast-forwards during it
         std::uint64_t key;            // write, address, mask, value packed: one compare
     };
@@ -235,9 +235,16 @@ private:
     Access history_[kHistory];
     std::uint64_t history_n_ = 0;               // accesses recorded since the last break
     int run_[kLoopMax + 1] = {};                // accesses equal to the one L before, in a row
-    sc_core::sc_time run_period_[kLoopMax + 1];
+    std::uint64_t run_period_[kLoopMax + 1] = {};  // ps
+    // Its first test inline: most accesses are to registers no loop skip can take, and only
+    // break the loop history (note_access_loop does the same for them).
     void note_access(bool write, std::uint16_t address, std::uint16_t value, std::uint16_t mask, const void* site,
-                     std::uint64_t ff_before);
+                     std::uint64_t ff_before) {
+        if (address >= sizeof loop_sfr_ || !loop_sfr_[address]) break_loop();
+        else note_access_loop(write, address, value, mask, site, ff_before);
+    }
+    void note_access_loop(bool write, std::uint16_t address, std::uint16_t value, std::uint16_t mask,
+                          const void* site, std::uint64_t ff_before);
     void break_loop() { history_n_ = 0; }     // something else happened: no loop across it
     void try_skip_loop(int len);
     bool fast_paths_ = true;

@@ -140,9 +140,16 @@ sc_time I2cMaster::tbrg() const {
     // Fscl = Fcy / (I2CxBRG + 1 + Fcy/10 MHz) (DS39940 Equation 16-1; research item 3, FAMILY):
     // a bit lasts (I2CxBRG + 1) Tcy plus a fixed 100 ns, TBRG is half of it. Worked in whole
     // picoseconds so that 2 TBRG is exactly one bit.
-    const double brg = brg_.value & 0x01FF;
-    const auto ps = static_cast<std::uint64_t>(std::llround((brg + 1.0) * 0.5e12 / ctx_.clock.fcy_hz())) + 50000u;
-    return sc_time::from_value(ps);
+    // Cached by what it depends on (I2CxBRG, Fcy): it is asked at every master event, and the
+    // rounding and sc_time construction cost more than the event's own bookkeeping.
+    const std::uint16_t brg_bits = brg_.value & 0x01FF;
+    const double fcy_hz = ctx_.clock.fcy_hz();
+    if (!tbrg_cache_.valid || tbrg_cache_.brg != brg_bits || tbrg_cache_.fcy_hz != fcy_hz) {
+        const double brg = brg_bits;
+        const auto ps = static_cast<std::uint64_t>(std::llround((brg + 1.0) * 0.5e12 / fcy_hz)) + 50000u;
+        tbrg_cache_ = {true, brg_bits, fcy_hz, sc_time::from_value(ps)};
+    }
+    return tbrg_cache_.tbrg;
 }
 
 sc_time I2cMaster::bit_time() const { return tbrg() * 2.0; }

@@ -119,6 +119,13 @@ private:
     Sfr& add_;
     Sfr& msk_;
 
+    struct TbrgCache {
+        bool valid = false;
+        std::uint16_t brg = 0;
+        double fcy_hz = 0;
+        sc_core::sc_time tbrg;
+    };
+    mutable TbrgCache tbrg_cache_;  // see tbrg()
     TimedEvent ev_;
     bool kernel_steps_ = true;  // see CpuStepped: false while the CPU steps the module
     Op op_ = Op::none;

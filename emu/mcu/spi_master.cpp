@@ -203,16 +203,8 @@ sc_time SpiMaster::word_time() const {
     return clk_cache_.word;
 }
 
-void SpiMaster::condition(int id, bool present, const sc_time& t, const char* code,
-                          const std::function<std::string()>& message) {
-    const std::uint32_t bit = 1u << id;
-    if (!present) {
-        reported_ &= ~bit;
-        return;
-    }
-    if (reported_ & bit) return;
-    reported_ |= bit;
-    ctx_.diag.warning(t, label_, code, message());  // formatted only when reported: this runs per word
+void SpiMaster::report(const sc_time& t, const char* code, const std::string& message) {
+    ctx_.diag.warning(t, label_, code, message);
 }
 
 void SpiMaster::check_config(const sc_time& t) {

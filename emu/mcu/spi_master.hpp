@@ -121,8 +121,20 @@ private:
     };
     Route resolve_route(std::uint16_t none, const sc_core::sc_time& t_end);
     Route route_;
-    void condition(int id, bool present, const sc_core::sc_time& t, const char* code,
-                   const std::function<std::string()>& message);
+    // The message is any callable, called only when reported: not a std::function, whose
+    // construction from a lambda with several captures allocated on the heap for every word.
+    template <class Message>
+    void condition(int id, bool present, const sc_core::sc_time& t, const char* code, const Message& message) {
+        const std::uint32_t bit = 1u << id;
+        if (!present) {
+            reported_ &= ~bit;
+            return;
+        }
+        if (reported_ & bit) return;
+        reported_ |= bit;
+        report(t, code, message());  // formatted only when reported: this runs per word
+    }
+    void report(const sc_core::sc_time& t, const char* code, const std::string& message);
 
     // Enhanced buffer depth: 8 words each way (research item 5: STILL-UNCONFIRMED).
     static constexpr std::size_t kFifoDepth = 8;

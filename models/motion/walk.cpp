@@ -91,6 +91,9 @@ public:
         cadence_ = p.num("cadence_spm");
         step_ = p.num("step_length_m");
         placement_ = p.word("placement");
+        ankle_ = placement_ == "ankle";
+        wrist_ = placement_ == "wrist";
+        waist_ = placement_ == "waist";
         // At the waist the side changes nothing: refused, not ignored (issue #10, as fall's side).
         if (p.has("side") && placement_ == "waist") p.fail("side", "side applies to placement wrist or ankle only");
         side_ = p.word("side") == "right" ? 1 : -1;
@@ -119,16 +122,16 @@ public:
         const J e = window(t, T, ramp_), E = window_integral(t, T, ramp_);
         const Eigen::Matrix3d rh = Eigen::AngleAxisd(heading_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
         const J th = w_step_ * t, ths = 0.5 * th;  // step and stride phase, rad; left heel strike at 0
-        if (placement_ == "ankle") return ankle(t, e, E, rh);
+        if (ankle_) return ankle(t, e, E, rh);
         // Trunk translation in the heading frame (x forward, y right, z down).
         const double sv = kWaistShockSigma_s;
-        const double tr = placement_ == "wrist" ? kWristShockTransmission : 1.0;
+        const double tr = wrist_ ? kWristShockTransmission : 1.0;
         J up = -vert_amp_ * cos(th) + shocks(t, 0, T_step_, sv, tr * shock_v_ * sv * sv);
         J fwd = (kWaistAp_g * g0 / (w_step_ * w_step_)) * sin(th) - shocks(t, 0, T_step_, sv, tr * kWaistApShock_g * g0 * sv * sv);
         J lat = -ml_amp_ * sin(ths);
         JV d{speed_ * E + e * fwd, e * lat, -(e * up)};
         const J yaw = e * (kWaistYaw_deg * kDeg) * cos(ths);
-        if (placement_ == "waist") {
+        if (waist_) {
             const J roll = e * (kWaistRoll_deg * kDeg) * sin(ths);
             const J pitch = e * (kWaistPitch_deg * kDeg) * sin(th);
             return {rot_z(heading_ + yaw) * rot_y(pitch) * rot_x(roll), JV::constant(p0_) + rh * d};
@@ -162,6 +165,9 @@ private:
     double vert_amp_ = 0, ml_amp_ = 0, shock_v_ = 0, shank_scale_ = 1;
     int side_ = -1;
     std::string placement_;
+    // placement_ as flags: at() runs for every sensor sample (a string compare each time was
+    // 1 % of a walk run's host instructions).
+    bool ankle_ = false, wrist_ = false, waist_ = false;
     CubicSpline shank_;
 };
 

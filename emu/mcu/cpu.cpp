@@ -534,12 +534,12 @@ void Cpu::note_access_loop(bool write, std::uint16_t address, std::uint16_t valu
          (std::uint64_t{write} << 48) | (std::uint64_t{address} << 32) | (std::uint64_t{mask} << 16) | value};
     ++history_n_;
     int found = 0;
-    for (int len = 2; len <= kLoopMax; ++len) {
-        if (history_n_ <= static_cast<std::uint64_t>(len)) {
-            run_[len] = 0;
-            continue;
-        }
-        const Access& b = history_[(k + kHistory - len) % kHistory];
+    // Lengths with no access L before (a history shorter than L) have no run; the rest compare.
+    const int lmax = history_n_ > static_cast<std::uint64_t>(kLoopMax) ? kLoopMax : static_cast<int>(history_n_) - 1;
+    for (int len = lmax < 1 ? 2 : lmax + 1; len <= kLoopMax; ++len) run_[len] = 0;
+    static_assert((kHistory & (kHistory - 1)) == 0, "kHistory: a power of two (index by mask)");
+    for (int len = 2; len <= lmax; ++len) {
+        const Access& b = history_[(k - static_cast<unsigned>(len)) & (kHistory - 1)];
         if (a.key != b.key || a.site != b.site) {
             run_[len] = 0;
             continue;

@@ -105,12 +105,14 @@ I2cMaster::I2cMaster(sc_core::sc_module_name name, Context& ctx, int module, con
         stat_.value &= static_cast<std::uint16_t>(~I2C2STAT_RBF);  // reading I2CxRCV empties the buffer
         return rcv_.value;
     };
+    // advance() with no step due does nothing (the loop runs no step, nothing is scheduled):
+    // the polls of SEN/RCEN/ACKEN/PEN/TRSTAT test that inline first.
     con_.on_read = [this](const sc_time& t) {
-        advance(t);
+        if (step_due(t)) advance(t);
         return con_.value;
     };
     stat_.on_read = [this](const sc_time& t) {
-        advance(t);
+        if (step_due(t)) advance(t);
         return stat_.value;
     };
     con_.on_write = [this](std::uint16_t old, std::uint16_t mask, const sc_time& t) { con_written(old, mask, t); };
@@ -481,8 +483,8 @@ I2cBus* I2cMaster::bus(const sc_time& t) {
     return bus_;
 }
 
-void I2cMaster::trace_op(Op op, const sc_time& t) {
-    if (ctx_.trace.enabled()) ctx_.trace.value(label_ + ".event", static_cast<int>(op), 3, t);
+void I2cMaster::trace_op_value(Op op, const sc_time& t) {
+    ctx_.trace.value(label_ + ".event", static_cast<int>(op), 3, t);
 }
 
 // ---- reset and power ------------------------------------------------------------------------

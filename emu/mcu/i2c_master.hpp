@@ -103,7 +103,14 @@ private:
     bool enabled() const;
     bool clock_running() const;
     I2cBus* bus(const sc_core::sc_time& t);
-    void trace_op(Op op, const sc_core::sc_time& t);
+    void trace_op(Op op, const sc_core::sc_time& t) {  // inline: twice per event, traces mostly off
+        if (ctx_.trace.enabled()) trace_op_value(op, t);
+    }
+    void trace_op_value(Op op, const sc_core::sc_time& t);
+    // advance()'s own first test, inline (every CON/STAT read): no step due by t.
+    bool step_due(const sc_core::sc_time& t) const {
+        return !frozen_ && op_ != Op::none && (mid_pending_ ? mid_at_ : done_at_) <= t;
+    }
 
     Context& ctx_;
     const int module_;

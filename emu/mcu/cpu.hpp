@@ -173,8 +173,18 @@ private:
     mutable std::size_t min_index_ = 0;
     void refresh_step(std::size_t i) const {
         const sc_core::sc_time t = ctx_.cpu_stepped[i]->next_step();
-        if (t != next_steps_[i]) {
-            next_steps_[i] = t;
+        if (t == next_steps_[i]) return;
+        next_steps_[i] = t;
+        if (!min_valid_) return;
+        // Kept exact without a scan where the answer is known: the earliest is the lowest
+        // index among the smallest times (what earliest_peripheral_slow finds). An entry
+        // that becomes earlier than the minimum, or as early at a lower index, is the new
+        // one; the minimum's own entry moving later needs the scan; any other change leaves
+        // the minimum as it is.
+        if (t < min_at_ || (t == min_at_ && i < min_index_)) {
+            min_at_ = t;
+            min_index_ = i;
+        } else if (i == min_index_) {
             min_valid_ = false;
         }
     }
@@ -216,7 +226,7 @@ private:
         bool write;
         std::uint16_t address, value, mask;
         const void* site;
-        sc_core::sc_time t;  // local time after the access
+        std::uint64_t t_ps;  // local time after the access
         std::uint32_t fast_forwards;  // poll fast-forwards during it
         std::uint64_t key;            // write, address, mask, value packed: one compare
     };
@@ -225,9 +235,16 @@ private:
     Access history_[kHistory];
     std::uint64_t history_n_ = 0;               // accesses recorded since the last break
     int run_[kLoopMax + 1] = {};                // accesses equal to the one L before, in a row
-    sc_core::sc_time run_period_[kLoopMax + 1];
+    std::uint64_t run_period_[kLoopMax + 1] = {};  // ps
+    // Its first test inline: most accesses are to registers no loop skip can take, and only
+    // break the loop history (note_access_loop does the same for them).
     void note_access(bool write, std::uint16_t address, std::uint16_t value, std::uint16_t mask, const void* site,
-                     std::uint64_t ff_before);
+                     std::uint64_t ff_before) {
+        if (address >= sizeof loop_sfr_ || !loop_sfr_[address]) break_loop();
+        else note_access_loop(write, address, value, mask, site, ff_before);
+    }
+    void note_access_loop(bool write, std::uint16_t address, std::uint16_t value, std::uint16_t mask,
+                          const void* site, std::uint64_t ff_before);
     void break_loop() { history_n_ = 0; }     // something else happened: no loop across it
     void try_skip_loop(int len);
     bool fast_paths_ = true;

@@ -105,12 +105,14 @@ I2cMaster::I2cMaster(sc_core::sc_module_name name, Context& ctx, int module, con
         stat_.value &= static_cast<std::uint16_t>(~I2C2STAT_RBF);  // reading I2CxRCV empties the buffer
         return rcv_.value;
     };
+    // advance() with no step due does nothing (the loop runs no step, nothing is scheduled):
+    // the polls of SEN/RCEN/ACKEN/PEN/TRSTAT test that inline first.
     con_.on_read = [this](const sc_time& t) {
-        advance(t);
+        if (step_due(t)) advance(t);
         return con_.value;
     };
     stat_.on_read = [this](const sc_time& t) {
-        advance(t);
+        if (step_due(t)) advance(t);
         return stat_.value;
     };
     con_.on_write = [this](std::uint16_t old, std::uint16_t mask, const sc_time& t) { con_written(old, mask, t); };
@@ -140,9 +142,16 @@ sc_time I2cMaster::tbrg() const {
     // Fscl = Fcy / (I2CxBRG + 1 + Fcy/10 MHz) (DS39940 Equation 16-1; research item 3, FAMILY):
     // a bit lasts (I2CxBRG + 1) Tcy plus a fixed 100 ns, TBRG is half of it. Worked in whole
     // picoseconds so that 2 TBRG is exactly one bit.
-    const double brg = brg_.value & 0x01FF;
-    const auto ps = static_cast<std::uint64_t>(std::llround((brg + 1.0) * 0.5e12 / ctx_.clock.fcy_hz())) + 50000u;
-    return sc_time::from_value(ps);
+    // Cached by what it depends on (I2CxBRG, Fcy): it is asked at every master event, and the
+    // rounding and sc_time construction cost more than the event's own bookkeeping.
+    const std::uint16_t brg_bits = brg_.value & 0x01FF;
+    const double fcy_hz = ctx_.clock.fcy_hz();
+    if (!tbrg_cache_.valid || tbrg_cache_.brg != brg_bits || tbrg_cache_.fcy_hz != fcy_hz) {
+        const double brg = brg_bits;
+        const auto ps = static_cast<std::uint64_t>(std::llround((brg + 1.0) * 0.5e12 / fcy_hz)) + 50000u;
+        tbrg_cache_ = {true, brg_bits, fcy_hz, sc_time::from_value(ps)};
+    }
+    return tbrg_cache_.tbrg;
 }
 
 sc_time I2cMaster::bit_time() const { return tbrg() * 2.0; }
@@ -474,8 +483,8 @@ I2cBus* I2cMaster::bus(const sc_time& t) {
     return bus_;
 }
 
-void I2cMaster::trace_op(Op op, const sc_time& t) {
-    if (ctx_.trace.enabled()) ctx_.trace.value(label_ + ".event", static_cast<int>(op), 3, t);
+void I2cMaster::trace_op_value(Op op, const sc_time& t) {
+    ctx_.trace.value(label_ + ".event", static_cast<int>(op), 3, t);
 }
 
 // ---- reset and power ------------------------------------------------------------------------

@@ -138,13 +138,15 @@ echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)"
 imu=$out/long_imu.csv
 awk -F, 'NR == 1 { print; next } { rows[++n] = $0 } END {
   for (r = 0; r < 60; ++r) for (i = 1; i <= n; ++i) { split(rows[i], c, ","); c[1] += r * 60.0;
-    printf "%.6f", c[1]; for (k = 2; k <= 7; ++k) printf ",%s", c[k]; printf "\n" } }' \
+    printf "%.6f", c[1]; for (k = 2; k in c; ++k) printf ",%s", c[k]; printf "\n" } }' \
   "$out/walk_imu/imu.csv" > "$imu"
 printf '\n%-14s %12s %14s %10s  %s\n' filter samples samples/s target result
 for filter in $("$emu" fuse --list | awk '/^[a-z]/ { print $1 }'); do
   best=0 n=0
   for ((i = 0; i < runs; ++i)); do
-    line=$("$emu" fuse "$imu" --filter "$filter" --out "$out/o.csv" --timing 2>&1 >/dev/null | grep 'samples/s')
+    # Every column of imu.csv (the clip flags too): emu fuse refuses a row shorter than its header.
+    line=$("$emu" fuse "$imu" --filter "$filter" --out "$out/o.csv" --timing 2>&1 >/dev/null | grep 'samples/s') ||
+      { echo "bench/run.sh: emu fuse --filter $filter failed on $imu" >&2; exit 1; }
     s=$(grep -o '[0-9]* samples/s' <<< "$line" | grep -o '^[0-9]*')
     n=$(grep -o 'for [0-9]* samples' <<< "$line" | grep -o '[0-9]*')
     if (( s > best )); then best=$s; fi

@@ -165,7 +165,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     const double setup_s = seconds_since(wall0);  // the firmware module loaded, the board built
     sc_core::sc_start();
     const sc_time t_end = sc_core::sc_time_stamp();
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    const double wall_s = seconds_since(wall0);
 
     RunResult r;
     r.uart = board->uart_received();

@@ -23,10 +23,6 @@ namespace emu::host {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-DecodedLog decode_run_source(const std::string& dir, const std::string& source, std::string& used) {
-    return decode_run_source(dir, source, used, nullptr, nullptr);
-}
-
 DecodedLog decode_run_source(const std::string& dir, const std::string& source, std::string& used,
                              const std::vector<std::uint8_t>* uart_bytes, const std::vector<std::uint8_t>* flash_bytes) {
     const fs::path uart = fs::path(dir) / "uart.bin", flash = fs::path(dir) / "flash.bin";
@@ -102,23 +98,32 @@ std::vector<ImuSeries> place_segments(const std::vector<ImuSeries>& parts, const
 
 namespace {
 
+// One segment's estimates appended to `all` (a segment of fewer than two rows gives none).
+// `p` has had without_gyro_delay applied (fuse_segments says why).
+void append_fused(const ImuSeries& part, const std::string& filter, const FilterParams& p, const Mount& mount,
+                  std::vector<OrientationSample>& all) {
+    if (part.samples.size() < 2) return;
+    const auto e = fuse(part, filter, p, mount);
+    all.insert(all.end(), e.begin(), e.end());
+}
+
 // fuse_segments on the segments as they lie one after the other in `rows` (segment i ends
-// before ends[i]): the rows of one segment are fused as they are, several are copied one at a
-// time (the pipeline holds the rows once, not once more as segments).
+// before ends[i]): one segment is fused as it lies, several are copied one at a time (the
+// pipeline holds the rows once, not once more as segments).
 std::vector<OrientationSample> fuse_placed(const ImuSeries& rows, const std::vector<std::size_t>& ends,
                                            const std::string& filter, const FilterParams& params, const Mount& mount) {
     const FilterParams p = without_gyro_delay(filter, params);
-    if (ends.size() == 1) return rows.samples.size() < 2 ? std::vector<OrientationSample>{} : fuse(rows, filter, p, mount);
     std::vector<OrientationSample> all;
+    if (ends.size() == 1) {
+        append_fused(rows, filter, p, mount, all);
+        return all;
+    }
     std::size_t begin = 0;
     for (const std::size_t end : ends) {
-        if (end - begin >= 2) {
-            ImuSeries part;
-            part.samples.assign(rows.samples.begin() + static_cast<std::ptrdiff_t>(begin),
-                                rows.samples.begin() + static_cast<std::ptrdiff_t>(end));
-            const auto e = fuse(part, filter, p, mount);
-            all.insert(all.end(), e.begin(), e.end());
-        }
+        ImuSeries part;
+        part.samples.assign(rows.samples.begin() + static_cast<std::ptrdiff_t>(begin),
+                            rows.samples.begin() + static_cast<std::ptrdiff_t>(end));
+        append_fused(part, filter, p, mount, all);
         begin = end;
     }
     return all;
@@ -133,11 +138,7 @@ std::vector<OrientationSample> fuse_segments(const std::vector<ImuSeries>& segme
     // compensate a gyro delay (robust's gyro_delay_s) is told 0 unless the scenario says otherwise.
     const FilterParams p = without_gyro_delay(filter, params);
     std::vector<OrientationSample> all;
-    for (const auto& part : segments) {
-        if (part.samples.size() < 2) continue;
-        const auto e = fuse(part, filter, p, mount);
-        all.insert(all.end(), e.begin(), e.end());
-    }
+    for (const auto& part : segments) append_fused(part, filter, p, mount, all);
     return all;
 }
 
@@ -349,9 +350,9 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
     // with the truth, leaves the files written as before); every one is scored as the main
     // filter is.
     const auto& names = baseline_filters();
-    // gyro_est: the gyro's estimate, then each later baseline's in turn.
-    std::vector<OrientationSample> gyro_est = fuse_placed(imu, ends, names.front(), FilterParams{}, o.mount);
-    write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), gyro_est, false);  // "gyro"
+    // The gyro's estimate first, then each later baseline's in turn.
+    std::vector<OrientationSample> baseline_est = fuse_placed(imu, ends, names.front(), FilterParams{}, o.mount);
+    write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), baseline_est, false);  // "gyro"
     pc["filter"] = o.filter;
     out["pc"] = pc;
     Json sc, bj = Json::object();
@@ -359,14 +360,14 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
         if (!truth_rows) read.attitude = truth_series(table);
         sc = score_json(score_orientation(est, truth->attitude, o.score_from_s));
         for (std::size_t i = 0; i < names.size(); ++i) {
-            if (i > 0) gyro_est = fuse_placed(imu, ends, names[i], FilterParams{}, o.mount);  // the next one
-            const Json b = score_json(score_orientation(gyro_est, truth->attitude, o.score_from_s));
+            if (i > 0) baseline_est = fuse_placed(imu, ends, names[i], FilterParams{}, o.mount);  // the next one
+            const Json b = score_json(score_orientation(baseline_est, truth->attitude, o.score_from_s));
             bj[names[i]] = {{"inclination_rmse_deg", b["orientation"]["inclination_rmse_deg"]},
                             {"roll_rmse_deg", b["orientation"]["roll"]["rmse_deg"]},
                             {"pitch_rmse_deg", b["orientation"]["pitch"]["rmse_deg"]}};
         }
     }
-    gyro_est = {};
+    baseline_est = {};
     if (have_truth) {
         Json orientation = sc["orientation"];
         orientation["filter"] = o.filter;

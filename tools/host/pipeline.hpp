@@ -45,12 +45,11 @@ struct PipelineOptions {
 //
 // The log the PC side decodes in DIR: source "uart" (DIR/uart.bin), "flash" (DIR/flash.bin) or
 // "auto" (the UART transfer when there is a complete one, else the flash image). `used` gets
-// the file's name (summary.json's pc.source). Throws DecodeError naming the file.
-DecodedLog decode_run_source(const std::string& dir, const std::string& source, std::string& used);
-// The same with the bytes of DIR/uart.bin and DIR/flash.bin given (emu run has them in memory;
-// null: read the file).
+// the file's name (summary.json's pc.source). Throws DecodeError naming the file. uart_bytes,
+// flash_bytes: those files' bytes when the caller has them in memory (emu run); null: read.
 DecodedLog decode_run_source(const std::string& dir, const std::string& source, std::string& used,
-                             const std::vector<std::uint8_t>* uart_bytes, const std::vector<std::uint8_t>* flash_bytes);
+                             const std::vector<std::uint8_t>* uart_bytes = nullptr,
+                             const std::vector<std::uint8_t>* flash_bytes = nullptr);
 // The offset onto the truth's clock (truth t = decoded t + offset) from the truth time of the
 // Timer1 interrupt that recorded `tick`: that ISR is at decoded time log.tick_time_s(tick)
 // (timebase.hpp: a tick's samples fill the period before its ISR). Used where the gyro

@@ -138,7 +138,7 @@ public:
         if (buffering_ && (!any_spell() || t_buf_ > kMaxReplay_s)) replay();
         q_nb_ = renormalised(quat::mul(x_.q_a, x_.q_g));
         if (!buffering_ && rest_for_s_ < rest_s_) update_motion_bias();
-        update_rest_bias(a, w_m, dt);
+        update_rest_bias(a, w_m, dt, g);
         age_s_ += dt;
     }
 
@@ -333,6 +333,26 @@ private:
         }
     }
 
+    // The gains that depend on the step only through dt, computed again only when dt moves by
+    // more than 1 ppm (a recording's dt is constant but for the last bits of its time stamps,
+    // and divisions are the slow part of a step; a gain 1 ppm off changes nothing measurable).
+    // The rotation itself always integrates over the exact dt.
+    struct StepGains {
+        double dt = -1, f_ms = 0, delay_x = 0, r_scale = 0, k_steady = 0, rest_mean = 0, rest_bias = 0;
+    };
+    const StepGains& gains(double dt) {
+        if (std::abs(dt - gains_.dt) > 1e-6 * dt) {
+            gains_.dt = dt;
+            gains_.f_ms = std::min(1.0, dt / f_window_s_);
+            gains_.delay_x = std::clamp(gyro_delay_s_ / dt - 0.5, -1.5, 1.0);
+            gains_.r_scale = 0.01 / dt;
+            gains_.k_steady = std::min(0.5, dt / tau_s_);
+            gains_.rest_mean = std::min(1.0, dt / 0.5);  // the 0.5 s means of rest detection
+            gains_.rest_bias = std::min(1.0, dt / bias_tau_);
+        }
+        return gains_;
+    }
+
     // In motion: a gyro bias error δb turns I, so the average's direction in I turns and the tilt
     // correction undoes it at −R_nb·δb (its horizontal part: a bias about the vertical moves no
     // tilt). The correction rate seen in the body therefore feeds the bias, slowly (an integral
@@ -352,8 +372,7 @@ private:
 
     // Rest: rate and specific force stay within thresholds of their 0.5 s means for rest_s; the
     // bias then follows the mean rate with time constant bias_tau_s.
-    void update_rest_bias(const Eigen::Vector3d& a, const Eigen::Vector3d& w_m, double dt) {
-        const StepGains& g = gains(dt);
+    void update_rest_bias(const Eigen::Vector3d& a, const Eigen::Vector3d& w_m, double dt, const StepGains& g) {
         const double k = g.rest_mean;
         lp_w_ += k * (w_m - lp_w_);
         lp_a_ += k * (a - lp_a_);
@@ -365,26 +384,6 @@ private:
             b_ += g.rest_bias * (lp_w_ - b_);
             for (int i = 0; i < 3; ++i) b_(i) = std::clamp(b_(i), -bias_max_, bias_max_);
         }
-    }
-
-    // The gains that depend on the step only through dt, computed again only when dt moves by
-    // more than 1 ppm (a recording's dt is constant but for the last bits of its time stamps,
-    // and divisions are the slow part of a step; a gain 1 ppm off changes nothing measurable).
-    // The rotation itself always integrates over the exact dt.
-    struct StepGains {
-        double dt = -1, f_ms = 0, delay_x = 0, r_scale = 0, k_steady = 0, rest_mean = 0, rest_bias = 0;
-    };
-    const StepGains& gains(double dt) {
-        if (std::abs(dt - gains_.dt) > 1e-6 * dt) {
-            gains_.dt = dt;
-            gains_.f_ms = std::min(1.0, dt / f_window_s_);
-            gains_.delay_x = std::clamp(gyro_delay_s_ / dt - 0.5, -1.5, 1.0);
-            gains_.r_scale = 0.01 / dt;
-            gains_.k_steady = std::min(0.5, dt / tau_s_);
-            gains_.rest_mean = std::min(1.0, dt / 0.5);  // the 0.5 s means of rest detection
-            gains_.rest_bias = std::min(1.0, dt / bias_tau_);
-        }
-        return gains_;
     }
 
     static constexpr double kMaxReplay_s = 2.0;  // a spell longer than this is replayed in parts

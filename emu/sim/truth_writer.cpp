@@ -27,13 +27,11 @@ void row(host::CsvOut& f, double t, const motion::Trajectory& traj, const Eigen:
     host::TruthRow r;
     r.t_s = f.fixed(t, 6);
     f.put(',');
-    double q[4];
-    const double qin[4] = {st.q_nb.w(), st.q_nb.x(), st.q_nb.y(), st.q_nb.z()};
+    const double q[4] = {st.q_nb.w(), st.q_nb.x(), st.q_nb.y(), st.q_nb.z()};
     for (int i = 0; i < 4; ++i) {
-        q[i] = f.fixed(qin[i], 9);
+        r.q_wxyz[i] = f.fixed(q[i], 9);
         f.put(',');
     }
-    for (int i = 0; i < 4; ++i) r.q_wxyz[i] = q[i];
     for (double v : {e.roll_deg, e.pitch_deg, e.yaw_deg}) {
         f.fixed(v, 6);
         f.put(',');

@@ -20,24 +20,28 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 TruthSeries read_truth_csv(const std::string& path) { return truth_series(read_csv(path)); }
 
+void append_truth_row(TruthSeries& s, const std::string& path, std::size_t k, double t_s, const double q_wxyz[4]) {
+    if (!std::isfinite(t_s)) throw CsvError(fmt::format("{}: data row {}: t_s is not a number", path, k + 1));
+    if (!s.t_s.empty() && !(t_s > s.t_s.back()))
+        throw CsvError(fmt::format("{}: data row {}: t_s={} does not increase (previous {})", path, k + 1, t_s,
+                                   s.t_s.back()));
+    const Eigen::Quaterniond q(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]);
+    const bool ok = q.coeffs().allFinite() && std::abs(q.norm() - 1.0) < 1e-2;
+    if (q.coeffs().allFinite() && !ok)
+        throw CsvError(fmt::format("{}: data row {}: |q| = {}, expected a unit quaternion", path, k + 1, q.norm()));
+    s.t_s.push_back(t_s);
+    s.q_nb.push_back(ok ? q.normalized() : Eigen::Quaterniond::Identity());
+    s.valid.push_back(ok);
+}
+
 TruthSeries truth_series(const CsvTable& t) {
-    const std::string& path = t.path;
     const std::size_t it = t.column("t_s"), iw = t.column("qw"), ix = t.column("qx"), iy = t.column("qy"),
                       iz = t.column("qz");
     TruthSeries s;
     for (std::size_t k = 0; k < t.rows.size(); ++k) {
         const auto& r = t.rows[k];
-        if (!std::isfinite(r[it])) throw CsvError(fmt::format("{}: data row {}: t_s is not a number", path, k + 1));
-        if (!s.t_s.empty() && !(r[it] > s.t_s.back()))
-            throw CsvError(fmt::format("{}: data row {}: t_s={} does not increase (previous {})", path, k + 1, r[it],
-                                       s.t_s.back()));
-        const Eigen::Quaterniond q(r[iw], r[ix], r[iy], r[iz]);
-        const bool ok = q.coeffs().allFinite() && std::abs(q.norm() - 1.0) < 1e-2;
-        if (q.coeffs().allFinite() && !ok)
-            throw CsvError(fmt::format("{}: data row {}: |q| = {}, expected a unit quaternion", path, k + 1, q.norm()));
-        s.t_s.push_back(r[it]);
-        s.q_nb.push_back(ok ? q.normalized() : Eigen::Quaterniond::Identity());
-        s.valid.push_back(ok);
+        const double q[4] = {r[iw], r[ix], r[iy], r[iz]};
+        append_truth_row(s, t.path, k, r[it], q);
     }
     return s;
 }

@@ -46,6 +46,10 @@ struct TruthSeries {
 TruthSeries read_truth_csv(const std::string& path);
 // The same from a table already read (the pipeline reads truth.csv once for every use).
 TruthSeries truth_series(const CsvTable& table);
+// One truth row appended as truth_series reads it (row k of `path`, for its messages): throws
+// CsvError on a time that is not a number or does not increase, or a finite quaternion that is
+// not unit; a NaN quaternion is kept as invalid. host::TruthTable uses it too.
+void append_truth_row(TruthSeries& s, const std::string& path, std::size_t k, double t_s, const double q_wxyz[4]);
 
 // Pearson correlation of two equally long series; NaN if either is constant or n < 2.
 double pearson(const std::vector<double>& a, const std::vector<double>& b);

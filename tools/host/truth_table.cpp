@@ -1,11 +1,6 @@
 #include "tools/host/truth_table.hpp"
 
-#include <cmath>
 #include <limits>
-
-#include <fmt/format.h>
-
-#include "tools/host/csv.hpp"
 
 namespace emu::host {
 
@@ -25,18 +20,7 @@ void TruthTable::reserve(std::size_t n) {
 void TruthTable::add(const TruthRow& r) {
     // The checks and conversions of truth_series (metrics.cpp) and truth_motion
     // (motion_params.cpp), row by row, in the same order.
-    const std::size_t k = rows_kept;
-    if (!std::isfinite(r.t_s)) throw CsvError(fmt::format("{}: data row {}: t_s is not a number", path, k + 1));
-    if (!attitude.t_s.empty() && !(r.t_s > attitude.t_s.back()))
-        throw CsvError(fmt::format("{}: data row {}: t_s={} does not increase (previous {})", path, k + 1, r.t_s,
-                                   attitude.t_s.back()));
-    const Eigen::Quaterniond q(r.q_wxyz[0], r.q_wxyz[1], r.q_wxyz[2], r.q_wxyz[3]);
-    const bool ok = q.coeffs().allFinite() && std::abs(q.norm() - 1.0) < 1e-2;
-    if (q.coeffs().allFinite() && !ok)
-        throw CsvError(fmt::format("{}: data row {}: |q| = {}, expected a unit quaternion", path, k + 1, q.norm()));
-    attitude.t_s.push_back(r.t_s);
-    attitude.q_nb.push_back(ok ? q.normalized() : Eigen::Quaterniond::Identity());
-    attitude.valid.push_back(ok);
+    append_truth_row(attitude, path, rows_kept, r.t_s, r.q_wxyz);
     rate.t_s.push_back(r.t_s);
     rate.gyro_dps.push_back(r.gyro_dps);
     TruthMotion m;

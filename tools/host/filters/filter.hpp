@@ -45,6 +45,19 @@ public:
     virtual Eigen::Quaterniond q_nb() const = 0;
     // Trace of the error covariance, NaN for filters without one.
     virtual double p_trace() const { return std::numeric_limits<double>::quiet_NaN(); }
+    // A filter that learns more about past samples later may revise its estimates of them
+    // (robust: a clipped gyro spell's missed rotation is known only when the spell has ended).
+    // After a step, revised() holds the estimates of the last revised().size() samples, the
+    // current one last, oldest first; empty if the step revised nothing. fuse() puts them in
+    // place of what q_nb()/p_trace() said then: offline, as a smoother's output is anyway.
+    struct Estimate {
+        Eigen::Quaterniond q_nb;
+        double p_trace;
+    };
+    virtual const std::vector<Estimate>& revised() const {
+        static const std::vector<Estimate> none;
+        return none;
+    }
 };
 
 // One tunable parameter, with its default and where the default comes from.

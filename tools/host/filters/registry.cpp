@@ -87,7 +87,9 @@ void smooth_backward(const FilterInfo& info, const ParamValues& pv, const std::v
     const auto gyro_back = [&](const ImuSample& s) -> Eigen::Vector3d {
         return -(b_from_s * (s.gyro_dps * quat::kRadPerDeg));
     };
-    const double floor = info.smooth_floor;
+    // The backward estimates first (a step may revise the ones before it: Filter::revised),
+    // then the combination.
+    std::vector<Filter::Estimate> back(n);
     for (std::size_t i = n; i-- > 0;) {
         const ImuSample& s = samples[i];
         if (i == n - 1)
@@ -95,11 +97,17 @@ void smooth_backward(const FilterInfo& info, const ParamValues& pv, const std::v
         else if (i < k1)
             f->step_flagged(accel_b(s), gyro_back(s), rate_hz > 0 ? 1.0 / rate_hz : samples[i + 1].t_s - s.t_s,
                             s.accel_clipped, s.gyro_clipped);
+        back[i] = {f->q_nb(), f->p_trace()};
+        const std::vector<Filter::Estimate>& rev = f->revised();
+        for (std::size_t j = 0; j < rev.size() && i + j < n; ++j) back[i + j] = rev[rev.size() - 1 - j];
+    }
+    const double floor = info.smooth_floor;
+    for (std::size_t i = 0; i < n; ++i) {
         OrientationSample& o = out[i];
-        const double pf = std::isfinite(o.p_trace) ? o.p_trace : 0.0, pb = f->p_trace();
+        const double pf = std::isfinite(o.p_trace) ? o.p_trace : 0.0, pb = back[i].p_trace;
         // Weights 1/(p + floor), scaled by both denominators: one division per sample.
         const double vf = pf + floor, vb = pb + floor;
-        const Eigen::Vector3d df = quat::down_in_body(o.q_nb), db = quat::down_in_body(f->q_nb());
+        const Eigen::Vector3d df = quat::down_in_body(o.q_nb), db = quat::down_in_body(back[i].q_nb);
         const Eigen::Vector3d u = vb * df + vf * db;  // along the combined direction d
         // q = q_f ⊗ δ with δ the shortest rotation taking d to d_f, so that down_in_body(q) = d:
         // δ ∝ (1 + d·d_f, d × d_f), here times |u| (one square root less than FromTwoVectors).
@@ -153,6 +161,12 @@ std::vector<OrientationSample> fuse(const ImuSeries& series, const std::string& 
             f->step_flagged(accel_b(s), gyro_b(s), rate_hz > 0 ? 1.0 / rate_hz : s.t_s - samples[k - 1].t_s,
                             s.accel_clipped, s.gyro_clipped);
         out.push_back(OrientationSample{s.t_s, f->q_nb(), f->p_trace()});
+        const std::vector<Filter::Estimate>& rev = f->revised();
+        for (std::size_t j = 0; j < rev.size() && j <= k; ++j) {  // rev.back() is sample k
+            OrientationSample& o = out[k - j];
+            o.q_nb = rev[rev.size() - 1 - j].q_nb;
+            o.p_trace = rev[rev.size() - 1 - j].p_trace;
+        }
     }
     if (info.make_backward) smooth_backward(info, pv, samples, b_from_s, rate_hz, out);
     return out;

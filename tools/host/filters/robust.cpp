@@ -37,7 +37,10 @@
 // acceleration lasts). A clipped accelerometer sample has |f| ≥ 2 g, so the same rule counts at
 // least 1 g of linear acceleration in it and its neighbours. When the gyro's spell ends, the
 // rotation it missed is bridged (bridge_spell) and the spell is filtered again with it (a replay
-// from the state before the spell), so that what follows starts from the better attitude.
+// from the state before the spell), so that what follows starts from the better attitude;
+// offline (smooth = 1) the replayed attitudes also replace the spell's own estimates, which took
+// full scale for the rate (Filter::revised; on BROAD 07/09 as the device records them
+// 11.9/7.7° → 9.0/6.1°).
 //
 // Smoothing: the backward pass meets each clipped spell from its other end, where its own error
 // is small; the two estimates of gravity are weighted by 1/(p + (1°)²) (fuse(),
@@ -74,7 +77,8 @@ public:
           gyro_delay_s_(p("gyro_delay_s")),
           p0_(std::pow(p("p0_deg") * quat::kRadPerDeg, 2)),
           bias_motion_tau_(p("bias_motion_tau_s")),
-          bias_max_(p("bias_max_dps") * quat::kRadPerDeg) {}
+          bias_max_(p("bias_max_dps") * quat::kRadPerDeg),
+          revise_(p("smooth") != 0) {}
 
     void set_sensor_axes(const Eigen::Matrix3d& body_from_sensor) override { b_from_s_ = body_from_sensor; }
 
@@ -112,6 +116,7 @@ public:
     // acceleration in it and in its neighbours (f_window_s).
     void step_flagged(const Eigen::Vector3d& a, const Eigen::Vector3d& w_m, double dt, std::uint8_t /*aclip*/,
                       std::uint8_t gclip) override {
+        revised_.clear();
         // The recent size of | |f| − 1 g | (its mean square over ~f_window_s): motion acceleration
         // lasts, so a sample near 1 g in the middle of a shake is no better than its neighbours.
         const double fn = a.norm();
@@ -143,15 +148,18 @@ public:
     }
 
     Eigen::Quaterniond q_nb() const override { return q_nb_; }
+    const std::vector<Estimate>& revised() const override { return revised_; }
     // The excess variance p, plus the youth of the average: until it has seen tau_s of samples
     // it is not yet the mean it is in steady state, and the smoother should lean on the other pass
     // (accel_tilt_noise_deg², fading linearly in the average's age).
-    double p_trace() const override {
-        const double young = std::max(0.0, 1.0 - age_s_ * inv_tau_s_);
-        return x_.p + r_ * young * young;
-    }
+    double p_trace() const override { return p_trace_of(x_.p, age_s_); }
 
 private:
+    double p_trace_of(double p, double age_s) const {
+        const double young = std::max(0.0, 1.0 - age_s * inv_tau_s_);
+        return p + r_ * young * young;
+    }
+
     struct State {
         Eigen::Quaterniond q_g = Eigen::Quaterniond::Identity(), q_a = Eigen::Quaterniond::Identity();
         Eigen::Vector3d acc1 = Eigen::Vector3d::Zero(), acc2 = Eigen::Vector3d::Zero();  // the two stages, in I
@@ -307,10 +315,16 @@ private:
 
     // The spells are over: filter them again from the state before them, with the bridged
     // rotations (rotations about two axes do not commute, so they go in step by step) and an
-    // uncertainty of bridge_sigma of each instead of the clipped rate's.
+    // uncertainty of bridge_sigma of each instead of the clipped rate's. Offline (smooth = 1) the
+    // replayed attitudes also replace what the spell's samples were given while it lasted
+    // (revised()): those took the clipped rate for the rate.
     void replay() {
         State x = before_;
         double t = 0;
+        // The buffer ends with the current step, whose age (after it: step_flagged adds dt last)
+        // is age_s_ + its dt; t_buf_ is the buffer's length.
+        const double age_end_s = inputs_.empty() ? age_s_ : age_s_ + inputs_.back().dt;
+        if (revise_) revised_.reserve(inputs_.size());
         for (std::size_t k = 0; k < inputs_.size(); ++k) {
             const Input& in = inputs_[k];
             Eigen::Vector3d extra = Eigen::Vector3d::Zero();
@@ -323,6 +337,7 @@ private:
             }
             advance(x, in, extra, p_add);
             t += in.dt;
+            if (revise_) revised_.push_back({renormalised(quat::mul(x.q_a, x.q_g)), p_trace_of(x.p, age_end_s - (t_buf_ - t))});
         }
         x_ = x;
         buffering_ = false;
@@ -393,6 +408,7 @@ private:
     Eigen::Matrix3d b_from_s_ = Eigen::Matrix3d::Identity();
     State x_, before_;
     StepGains gains_;
+    const bool revise_;  // smooth = 1: replays revise the spell's estimates (revised())
     const double inv_tau_s_ = 1.0 / tau_s_;
     Eigen::Quaterniond q_nb_ = Eigen::Quaterniond::Identity();  // q_a ⊗ q_g after the last step
     Eigen::Vector3d w_prev_ = Eigen::Vector3d::Zero();
@@ -408,6 +424,7 @@ private:
     bool abrupt_ = false;
     std::vector<double> p_live_;  // the clipped rate's uncertainty of each buffered step
     std::vector<Bridge> bridges_;
+    std::vector<Estimate> revised_;  // by the last step's replay, if any
 };
 
 }  // namespace

@@ -32,5 +32,5 @@ expect:
   brown_outs: 0
   findings_errors: 0
   max_pc_lost_ticks: 0           # the PC side decodes every tick
-  max_inclination_rmse_deg: 4    # the gyro clips every stride at the ankle (±250 °/s)
-  inclination_beats: [gyro, madgwick]  # measured robust 2.25 deg, gyro 95.7, madgwick 97.2 (2026-12-17)
+  max_inclination_rmse_deg: 3    # the gyro clips every stride at the ankle (±250 °/s); measured 1.43 deg
+  inclination_beats: [gyro, madgwick]  # measured robust 1.43 deg, gyro 95.7, madgwick 97.2 (2026-12-23; 2.25 before the clipped spells took their replayed attitude)

@@ -69,6 +69,8 @@ public:
     std::unique_ptr<SerialPeer> pc;
 
     const ImuBoardConfig& config() const { return cfg_; }
+    // device.battery.dropouts that have started (the rest were after the run's end).
+    std::size_t dropouts_started() const { return monitor_ ? monitor_->next_dropout : 0; }
 
 private:
     // Samples the sensors' supply currents and checks the rail, every kMonitorPeriod: the
@@ -80,7 +82,7 @@ private:
         void dropout();  // a supply interruption starts (PowerSupply::Config::dropouts)
         ImuBoard& board;
         sc_core::sc_event ev, dropout_ev;
-        std::size_t next_dropout = 0;
+        std::size_t next_dropout = 0;  // dropouts started so far
         bool reported = false;
     };
     friend struct Monitor;

@@ -21,6 +21,7 @@ public:
     ImuSession(const RunSpec& spec, mcu::Pic24fj64gb004& m, Diagnostics& diag, Trace& trace)
         : spec_(spec),
           mcu_(m),
+          diag_(diag),
           // No motion: the segment lies still, level; the board face up reads +1 g on Z.
           traj_(motion::make_profile(spec.motion.empty()
                                          ? std::vector<motion::SegmentSpec>{{"static", {{"duration_s", spec.duration_s}}, {}, {}, 0}}
@@ -81,6 +82,13 @@ public:
                     {"spi", {{"bytes", board_.spi.bytes()}, {"violation_count", board_.spi.violation_count()},
                              {"violations", spi_violations}}}};
         auto& b = board_;
+        // A dropout the run ended before is a scenario key that did nothing: an error, not silence.
+        const auto& dropouts = b.config().power.dropouts;
+        for (std::size_t i = b.dropouts_started(); i < dropouts.size(); ++i)
+            diag_.error(t, "power", "dropout-not-reached",
+                           fmt::format("device.battery.dropouts[{}] at {} s: the run ended at {:.3f} s, before it (make "
+                                       "duration_s longer, or move the dropout)",
+                                       i, dropouts[i].at_s, t.to_seconds()));
         intent_.finish(t);  // the last look at what the firmware configured
         s["device"] = {{"preset", spec_.preset},
                        {"accel_bus", spec_.imu.accel_bus == board::AccelBus::mcu ? "mcu" : "gyro_aux"},
@@ -149,6 +157,7 @@ public:
 private:
     RunSpec spec_;
     mcu::Pic24fj64gb004& mcu_;
+    Diagnostics& diag_;
     double last_t_request_s_ = -1;  // when the PC last asked for a transfer
     std::unique_ptr<motion::Trajectory> traj_;
     ImuStimulus stimulus_;

@@ -42,6 +42,7 @@ emu::host::PipelineOptions options_of(const Json& summary) {
     emu::host::PipelineOptions o;
     o.filter = "robust";
     o.calibration_path = std::string(EMU_SOURCE_DIR) + "/scenarios/calibration/seed_board.json";
+    o.calibration_label = "calibration/seed_board.json";  // as the scenarios write it (summary's pc.calibration)
     o.fallback_offset_s = summary["cpu"]["isr"]["T1"]["first_s"].get<double>();
     return o;
 }

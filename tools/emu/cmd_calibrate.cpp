@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host_commands.hpp"
+#include "tools/host/output_file.hpp"
 #include "tools/host/calibration.hpp"
 #include "tools/host/imu_series.hpp"
 
@@ -121,12 +122,10 @@ int run(const Options& o) {
             for (const auto& s : r.statics) st.push_back(stretch_json(s));
             rep["static_stretches"] = st;
         }
-        write_calibration(o.out, cal);
-        if (!o.json.empty()) {
-            std::ofstream f(o.json);
-            if (!f) throw CalibrationError(fmt::format("{}: cannot write", o.json));
-            f << rep.dump(2) << "\n";
-        }
+        OutputSet outs;  // cal.json and the report together or not at all
+        write_calibration(outs.stage(o.out), cal);
+        if (!o.json.empty()) write_text_file(outs.stage(o.json), rep.dump(2) + "\n");
+        outs.commit();
         if (!o.quiet) std::printf("  -> %s%s\n", o.out.c_str(), o.merge ? " (merged)" : "");
         return 0;
     } catch (const std::exception& e) {
@@ -149,8 +148,10 @@ HostCommand add_calibrate_command(CLI::App& app) {
     c.sub->add_option("--out,-o", o->out, "cal.json to write")->required();
     c.sub->add_flag("--merge", o->merge, "keep the other sensor's part of an existing --out file");
     auto* amp = c.sub->add_option("--known-amplitude-deg", o->amplitude,
-                                  "gyro: peak angle of the sinusoidal rotation about each axis, deg");
-    auto* ang = c.sub->add_option("--known-angle-deg", o->angle, "gyro: total angle of each rest-to-rest rotation, deg");
+                                  "gyro: peak angle of the sinusoidal rotation about each axis, deg")
+                     ->check(CLI::Range(0.1, 36000.0));
+    auto* ang = c.sub->add_option("--known-angle-deg", o->angle, "gyro: total angle of each rest-to-rest rotation, deg")
+                    ->check(CLI::Range(0.1, 36000.0));
     auto* off = c.sub->add_flag("--offset-only", o->offset_only, "gyro: offset only, scale 1");
     amp->excludes(ang)->excludes(off);
     ang->excludes(off);

@@ -2,9 +2,8 @@
 // elaborates once per process), up to -j at a time, and reports each one's checks in the order
 // given, so that the output of -j 4 is that of -j 1 line for line.
 #include "cmd_check.hpp"
+#include "spawn.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,8 +21,6 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
-
-extern char** environ;
 
 namespace emu::cli {
 namespace {
@@ -48,15 +45,7 @@ struct Job {
 void start(Job& job, const std::string& exe, const std::vector<std::string>& sets) {
     std::vector<std::string> args = {exe, "run", job.scenario, "-q", "--out", job.out.string()};
     for (const auto& s : sets) args.insert(args.end(), {"--set", s});
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 2, job.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int rc = posix_spawn(&job.pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
+    const int rc = spawn_process(args, "/dev/null", job.err.string(), job.pid);
     if (rc != 0) {
         job.spawn_error = fmt::format("emu check: cannot start {}: {}\n", exe, std::strerror(rc));
         job.exit_code = 2;
@@ -116,13 +105,7 @@ int report(const Job& job) {
 }
 
 int run_check(const Options& o) {
-    char exe[4096];
-    const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n <= 0) {
-        std::fprintf(stderr, "emu check: cannot find the emu binary\n");
-        return 2;
-    }
-    exe[n] = 0;
+    const std::string exe = self_exe();
     std::vector<Job> jobs(o.scenarios.size());
     const std::string base = fmt::format("{}/emu-check-{}", fs::temp_directory_path().string(), getpid());
     for (std::size_t i = 0; i < jobs.size(); ++i) {

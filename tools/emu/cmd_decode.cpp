@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "host_commands.hpp"
+#include "tools/host/output_file.hpp"
 #include "tools/host/calibration.hpp"
 #include "tools/host/imu_series.hpp"
 #include "tools/host/json_number.hpp"
@@ -48,11 +49,7 @@ struct Options {
     bool quiet = false;
 };
 
-void write_json(const std::string& path, const nlohmann::ordered_json& j) {
-    std::ofstream f(path);
-    if (!f) throw host::DecodeError(fmt::format("{}: cannot write", path));
-    f << j.dump(2) << "\n";
-}
+void write_json(const std::string& path, const nlohmann::ordered_json& j) { host::write_text_file(path, j.dump(2) + "\n"); }
 
 int run(const Options& o) {
     using namespace emu::host;
@@ -113,6 +110,7 @@ int run(const Options& o) {
         return 2;
     }
     TimebaseReport tr;
+    OutputSet outs;  // imu.csv, ticks.csv and the report appear together or not at all
     try {
         ImuSeries imu = to_imu(log, tb, cal ? &*cal : nullptr, &tr);
         if (!o.align_to.empty()) {
@@ -123,8 +121,8 @@ int run(const Options& o) {
             report["time_offset_s"] = off.offset_s;
             report["time_offset_from"] = off.from_correlation ? "gyro correlation" : "none (too little rotation)";
         }
-        write_imu_csv(o.out, imu);
-        if (!o.ticks.empty()) write_ticks_csv(o.ticks, log);
+        write_imu_csv(outs.stage(o.out), imu);
+        if (!o.ticks.empty()) write_ticks_csv(outs.stage(o.ticks), log);
         report["timebase"] = timebase_name(tb);
         // NaN (no sample: not measured) is written as null.
         report["accel"]["rate_hz"] = number_or_null(tr.accel_rate_hz);
@@ -143,7 +141,8 @@ int run(const Options& o) {
             report["t_first_s"] = imu.samples.front().t_s;
             report["t_last_s"] = imu.samples.back().t_s;
         }
-        if (!o.json.empty()) write_json(o.json, report);
+        if (!o.json.empty()) write_json(outs.stage(o.json), report);
+        outs.commit();
     } catch (const std::exception& e) {
         std::fprintf(stderr, "emu decode: %s\n", e.what());
         return 2;

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "host_commands.hpp"
+#include "tools/host/output_file.hpp"
 #include "tools/host/clip_range.hpp"
 #include "tools/host/filters/filter.hpp"
 #include "tools/host/imu_series.hpp"
@@ -83,7 +84,9 @@ int run(const Options& o) {
         const auto t0 = std::chrono::steady_clock::now();
         const auto est = host::fuse(imu, o.filter, params, mount, o.rate_hz);
         const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        host::write_orientation_csv(o.out, est, info.has_p_trace);
+        host::OutputSet outs;
+        host::write_orientation_csv(outs.stage(o.out), est, info.has_p_trace);
+        outs.commit();
         std::size_t clipped_a = 0, clipped_g = 0;  // samples with any axis flagged (columns or ranges)
         for (const auto& x : imu.samples) {
             clipped_a += x.accel_clipped ? 1 : 0;
@@ -120,7 +123,8 @@ HostCommand add_fuse_command(CLI::App& app) {
     c.sub->add_option("--gyro-range-dps", o->gyro_range_dps,
                       "gyro full scale, deg/s: mark |w| at it clipped (for CSVs without gyro_clipped)")
         ->type_name("R");
-    c.sub->add_option("--rate-hz", o->rate_hz, "sample rate; default: the steps of t_s")->check(CLI::PositiveNumber);
+    c.sub->add_option("--rate-hz", o->rate_hz, "sample rate, Hz (0.1 to 100000); default: the steps of t_s")
+        ->check(CLI::Range(0.1, 100000.0));
     c.sub->add_flag("--list", o->list, "list the filters, their parameters and defaults");
     c.sub->add_flag("--timing", o->timing, "print the filter's throughput (samples/s) on stderr");
     c.run = [o] { return run(*o); };

@@ -7,9 +7,12 @@
 #include <string>
 #include <sys/stat.h>
 
+#include <optional>
+
 #include <fmt/format.h>
 
 #include "host_commands.hpp"
+#include "tools/host/output_file.hpp"
 #include "tools/host/imu_series.hpp"
 #include "tools/host/motion_params.hpp"
 
@@ -33,13 +36,18 @@ HostCommand add_motion_command(CLI::App& app) {
                       "rest: remove the linear velocity drift between rest points (default); window: 1 s windows "
                       "overlapping by 0.5 s, reset at each start; integrate: plain double integration")
         ->check(CLI::IsMember({"rest", "window", "integrate"}));
-    c.sub->add_option("--window-s", a->window_s, "integration window, s (default 1)")->check(CLI::PositiveNumber);
-    c.sub->add_option("--hop-s", a->hop_s, "a window starts every hop, s (default 0.5: 0.5 s overlap)")
-        ->check(CLI::PositiveNumber);
-    c.sub->add_option("--rest-gyro-dps", a->rest_gyro_dps, "rest: mean |rate| below this over 0.1 s (default 100)");
+    // Bounded: a hop of 1e-9 s asked for 10^9 windows a second (issue #13); the data are 100 Hz.
+    c.sub->add_option("--window-s", a->window_s, "integration window, s (default 1; 0.01 to 3600)")
+        ->check(CLI::Range(0.01, 3600.0));
+    c.sub->add_option("--hop-s", a->hop_s, "a window starts every hop, s (default 0.5: 0.5 s overlap; 0.01 to 3600)")
+        ->check(CLI::Range(0.01, 3600.0));
+    c.sub->add_option("--rest-gyro-dps", a->rest_gyro_dps, "rest: mean |rate| below this over 0.1 s (default 100)")
+        ->check(CLI::NonNegativeNumber);
     c.sub->add_option("--rest-accel-mps2", a->rest_accel_mps2,
-                      "rest: gravity-free |a_N| below this over 0.1 s (default 0.4)");
-    c.sub->add_option("--rest-min-s", a->rest_min_s, "rest: shortest rest interval, s (default 0.1)");
+                      "rest: gravity-free |a_N| below this over 0.1 s (default 0.4)")
+        ->check(CLI::NonNegativeNumber);
+    c.sub->add_option("--rest-min-s", a->rest_min_s, "rest: shortest rest interval, s (default 0.1)")
+        ->check(CLI::NonNegativeNumber);
     c.sub->footer(
         "The mount is taken as zero (v_B = diag(1,-1,-1) v_S), as emu fuse's default.\n"
         "Methods, rest detection and every score: docs/motion.md.\n"
@@ -69,19 +77,16 @@ HostCommand add_motion_command(CLI::App& app) {
             const auto imu = emu::host::read_imu_csv(imu_p);
             const auto att = emu::host::read_attitude_csv(att_p);
             const auto m = emu::host::motion_parameters(imu, att, o);
-            emu::host::write_motion_csv(out_p, m);
+            // The truth is read before anything is written: a bad truth file leaves no motion.csv.
+            std::optional<nlohmann::json> score;
+            if (!truth_p.empty()) score = emu::host::score_motion(m, emu::host::read_truth_motion_csv(truth_p), o);
+            emu::host::OutputSet outs;
+            emu::host::write_motion_csv(outs.stage(out_p), m);
+            if (score && !a->score.empty()) emu::host::write_text_file(outs.stage(a->score), score->dump(2) + "\n");
+            outs.commit();
             fmt::print(stderr, "emu motion: {} samples ({:.3f} .. {:.3f} s), method {} -> {}\n", m.size(),
                        m.front().t_s, m.back().t_s, a->method, out_p);
-            if (!truth_p.empty()) {
-                const auto score = emu::host::score_motion(m, emu::host::read_truth_motion_csv(truth_p), o);
-                const std::string text = score.dump(2);
-                fmt::print("{}\n", text);
-                if (!a->score.empty()) {
-                    std::ofstream f(a->score);
-                    f << text << "\n";
-                    if (!f) throw std::runtime_error(fmt::format("{}: cannot write", a->score));
-                }
-            }
+            if (score) fmt::print("{}\n", score->dump(2));
             return 0;
         } catch (const std::exception& e) {
             fmt::print(stderr, "emu motion: {}\n", e.what());

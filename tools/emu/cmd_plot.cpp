@@ -28,7 +28,8 @@ HostCommand add_plot_command(CLI::App& app) {
                                           "to OUT/gnuplot/");
     c.sub->add_option("--gnuplot", a->gnuplot, "gnuplot executable (default: gnuplot on PATH)");
     c.sub->add_option("--zoom-start-s", a->zoom_start_s,
-                      "Start of fifo_isr.png's zoomed window, s (default: the Timer1 ISR nearest the middle)");
+                      "Start of fifo_isr.png's zoomed window, s (default: the Timer1 ISR nearest the middle)")
+        ->check(CLI::NonNegativeNumber);
     c.sub->add_option("--zoom-length-s", a->zoom_length_s, "Length of that window, s (default 0.35: about 3 ticks)")
         ->check(CLI::PositiveNumber);
     c.sub->add_option("--width", a->width_px, "Figure width in pixels (default 1400)")->check(CLI::Range(200, 10000));

@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "host_commands.hpp"
+#include "spawn.hpp"
 #include "tools/host/broad.hpp"
 #include "tools/host/broad_reference.hpp"
 #include "tools/host/calibration.hpp"
@@ -51,20 +52,14 @@ struct Options {
     std::string root = ".", out, cal_out, work;
 };
 
-std::string self_exe() {
-    char exe[4096];
-    const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n <= 0) throw std::runtime_error("cannot find the emu binary (/proc/self/exe)");
-    exe[n] = 0;
-    return exe;
-}
-
 // Runs a scenario in its own process (SystemC elaborates once per process), PC side off.
 void run_scenario(const std::string& exe, const fs::path& scenario, const fs::path& out) {
-    const std::string cmd = fmt::format("'{}' run '{}' -q --out '{}' --set analysis.enabled=false > '{}.log' 2>&1", exe,
-                                        scenario.string(), out.string(), out.string());
     std::fprintf(stderr, "emu results: running %s\n", scenario.filename().c_str());
-    const int rc = std::system(cmd.c_str());
+    const std::string log = out.string() + ".log";
+    std::string error;
+    const int rc = run_process({exe, "run", scenario.string(), "-q", "--out", out.string(), "--set", "analysis.enabled=false"},
+                               log, log, error);
+    if (rc < 0) throw std::runtime_error(fmt::format("{}: {}", scenario.string(), error));
     if (rc != 0 && !fs::exists(out / "flash.bin"))
         throw std::runtime_error(fmt::format("{} did not run (see {}.log)", scenario.string(), out.string()));
 }

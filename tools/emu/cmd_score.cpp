@@ -11,6 +11,7 @@
 
 #include "broad_data.hpp"
 #include "host_commands.hpp"
+#include "tools/host/output_file.hpp"
 #include "tools/host/broad.hpp"
 #include "tools/host/metrics.hpp"
 #include "tools/host/orientation.hpp"
@@ -41,11 +42,11 @@ struct Options {
     std::vector<std::string> broad, filters, params;
 };
 
+// One file: written under a temporary name and renamed, so that a failure leaves none.
 void write_json(const std::string& path, const nlohmann::ordered_json& j) {
-    std::ofstream f(path);
-    if (!f) throw std::runtime_error(path + ": cannot write");
-    f << j.dump(2) << "\n";
-    if (!f) throw std::runtime_error(path + ": write failed");
+    host::OutputSet outs;
+    host::write_text_file(outs.stage(path), j.dump(2) + "\n");
+    outs.commit();
 }
 
 void print_angle(const char* name, const host::AngleStats& a) {
@@ -135,7 +136,8 @@ HostCommand add_score_command(CLI::App& app) {
     c.sub->add_option("orientation", o->est, "orientation.csv from emu fuse");
     c.sub->add_option("truth", o->truth, "truth.csv from emu run (q_nb at 100 Hz)");
     c.sub->add_option("--json", o->json, "also write the numbers as JSON");
-    c.sub->add_option("--from-s", o->from_s, "score only estimates at t_s >= this (skip convergence)");
+    c.sub->add_option("--from-s", o->from_s, "score only estimates at t_s >= this (skip convergence)")
+        ->check(CLI::NonNegativeNumber);
     auto* broad = c.sub->add_option("--broad", o->broad,
                                     "BROAD trials: run filters on them and score inclination; a file, a shipped "
                                     "trial's number or name, or none for all eight in data/broad");

@@ -13,6 +13,7 @@
 
 #include "broad_data.hpp"
 #include "host_commands.hpp"
+#include "tools/host/output_file.hpp"
 #include "tools/host/filters/filter.hpp"
 #include "tools/host/tune.hpp"
 #include "tools/host/tune_folds.hpp"
@@ -55,13 +56,6 @@ struct Options {
     bool quiet = false;
 };
 
-void write_text(const std::string& path, const std::string& text) {
-    std::ofstream f(path, std::ios::binary);
-    if (!f) throw std::runtime_error(path + ": cannot write");
-    f << text;
-    if (!f) throw std::runtime_error(path + ": write failed");
-}
-
 // The command as a user would type it, for the markdown's caption.
 std::string command_line(const Options& o) {
     std::string s = "emu tune --filter " + o.filter;
@@ -95,8 +89,10 @@ int run(const Options& o, bool score_from_given) {
     });
     if (progress) std::fprintf(stderr, "\n");
     std::fputs(host::tune_text(r).c_str(), stdout);
-    if (!o.json.empty()) write_text(o.json, host::tune_json(r).dump(2) + "\n");
-    if (!o.markdown.empty()) write_text(o.markdown, host::tune_markdown(r, command_line(o)));
+    host::OutputSet outs;
+    if (!o.json.empty()) host::write_text_file(outs.stage(o.json), host::tune_json(r).dump(2) + "\n");
+    if (!o.markdown.empty()) host::write_text_file(outs.stage(o.markdown), host::tune_markdown(r, command_line(o)));
+    outs.commit();
     return 0;
 }
 

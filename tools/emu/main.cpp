@@ -13,6 +13,7 @@
 #include "cmd_check.hpp"
 #include "host_commands.hpp"
 #include "scenario.hpp"
+#include "staging_guard.hpp"
 #include "emu/sim/run.hpp"
 
 namespace fs = std::filesystem;
@@ -117,6 +118,9 @@ int run_command(const std::string& scenario_path, std::string out, const std::st
     } catch (const emu::cli::ScenarioError& e) {
         std::fprintf(stderr, "%s\n", e.what());
         return 2;
+    } catch (const std::exception& e) {  // a file system error the loader did not foresee
+        std::fprintf(stderr, "%s: error: %s\n", scenario_path.c_str(), e.what());
+        return 2;
     }
     for (const auto& t : traces) {
         if (t == "vcd") sc.spec.trace_vcd = true;
@@ -131,15 +135,22 @@ int run_command(const std::string& scenario_path, std::string out, const std::st
     sc.spec.echo_findings = !quiet;
     sc.spec.plots = plots;
 
-    // Outputs are written to a staging folder and moved into place at the end, so an
-    // interrupted or failed run never leaves half-written files in --out.
-    const fs::path staging = fs::path(out + fmt::format(".partial-{}", getpid()));
     std::error_code ec;
+    if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+        std::fprintf(stderr, "emu run: --out %s: is a file, not a folder; give a folder (it is created if missing)\n",
+                     out.c_str());
+        return 2;
+    }
+    // Outputs are written to a staging folder and moved into place at the end, so an
+    // interrupted or failed run never leaves half-written files in --out; SIGINT, SIGTERM and
+    // SIGHUP remove it (staging_guard.hpp).
+    const fs::path staging = fs::path(out + fmt::format(".partial-{}", getpid()));
     fs::create_directories(staging, ec);
     if (ec) {
         std::fprintf(stderr, "emu run: cannot create %s: %s\n", staging.c_str(), ec.message().c_str());
         return 2;
     }
+    emu::cli::StagingGuard guard(staging.string());
     emu::sim::RunResult r;
     try {
         r = emu::sim::run(sc.spec, staging.string());
@@ -148,6 +159,7 @@ int run_command(const std::string& scenario_path, std::string out, const std::st
         fs::remove_all(staging, ec);
         return 2;
     }
+    guard.hold();
     fs::create_directories(out, ec);
     // Outputs of an earlier run into the same folder go first, so that no file in it is from
     // another run (a trace.vcd left from a run with --trace, say).
@@ -204,10 +216,20 @@ int sc_main(int argc, char** argv) {
         const int rc = app.exit(e);
         return rc == 0 ? 0 : 2;
     }
-    if (*run) return run_command(scenario, out, firmware, traces, sets, quiet, plots);
-    if (*check.sub) return check.run();
-    for (const auto& h : host)
-        if (*h.sub) return h.run();
+    // Every command reports its own bad input; this is the net under them: an exception no
+    // command foresaw is still bad input (exit 2 with its message), never an abort.
+    try {
+        if (*run) return run_command(scenario, out, firmware, traces, sets, quiet, plots);
+        if (*check.sub) return check.run();
+        for (const auto& h : host)
+            if (*h.sub) return h.run();
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "emu: error: out of memory (an input far larger than expected?)\n");
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "emu: error: %s\n", e.what());
+        return 2;
+    }
     return 2;
 }
 

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -9,17 +10,37 @@
 #include <fmt/format.h>
 
 #include "scenario_keys.hpp"
+#include "tools/host/input_file.hpp"
 
 namespace emu::cli {
 
 namespace fs = std::filesystem;
 
+namespace {
+// exists() without the exception a name too long for the file system throws.
+bool exists_quietly(const fs::path& p) {
+    std::error_code ec;
+    return fs::exists(p, ec);
+}
+}  // namespace
+
 std::string resolve_firmware(const std::string& name, const std::string& base_dir) {
+    if (name.size() > 255 && name.find('/') == std::string::npos)
+        throw ScenarioError(fmt::format("firmware '{}...': a name of {} characters; a module's name is its file's "
+                                        "(at most 255 characters)",
+                                        name.substr(0, 40), name.size()));
     const bool is_path = name.find('/') != std::string::npos || fs::path(name).extension() == ".so";
     if (is_path) {
         fs::path p(name);
-        if (p.is_relative() && !base_dir.empty() && !fs::exists(p)) p = fs::path(base_dir) / p;
-        if (!fs::exists(p)) throw ScenarioError(fmt::format("firmware '{}' not found (looked at {})", name, p.string()));
+        if (p.is_relative() && !base_dir.empty() && !exists_quietly(p)) p = fs::path(base_dir) / p;
+        std::error_code ec;
+        if (!fs::exists(p, ec))
+            throw ScenarioError(fmt::format("firmware '{}' not found (looked at {}{})", name, p.string(),
+                                            ec ? ": " + ec.message() : std::string()));
+        if (!fs::is_regular_file(p, ec))
+            throw ScenarioError(fmt::format("firmware '{}': {} is not a file; expected a module (.so) built with "
+                                            "emu_add_firmware()",
+                                            name, p.string()));
         return fs::absolute(p).string();
     }
     char exe[4096];
@@ -31,7 +52,7 @@ std::string resolve_firmware(const std::string& name, const std::string& base_di
     }
     for (const auto& d : dirs) {
         const fs::path p = d / (name + ".so");
-        if (fs::exists(p)) return p.string();
+        if (exists_quietly(p)) return p.string();
     }
     throw ScenarioError(fmt::format("firmware '{}' not found: no {}.so in {}. Build it (cmake --build --preset "
                                     "release) or give the path of a module built with emu_add_firmware()",
@@ -52,8 +73,11 @@ Node load_with_includes(const std::string& path, int depth) {
         fail_at(inc->where, "key 'include': expected the path of another scenario file");
     fs::path other(inc->scalar);
     if (other.is_relative()) other = fs::path(path).parent_path() / other;
-    if (!fs::exists(other))
-        fail_at(inc->where, fmt::format("key 'include': no such file {}", other.string()));
+    try {
+        host::check_input_file(other.string(), 1 << 20, "a scenario file (YAML) to include");
+    } catch (const host::InputFileError& e) {
+        fail_at(inc->where, fmt::format("key 'include': {}", e.what()));
+    }
     Node base = load_with_includes(other.string(), depth + 1);
     // The including file's keys win; 'include' itself is consumed.
     Node over = root;

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 
+#include "tools/host/calibration.hpp"
 #include "tools/host/filters/filter.hpp"
 #include "tools/host/pipeline.hpp"
 #include <yaml-cpp/yaml.h>
@@ -142,6 +143,14 @@ void read_top(const Node& root, Scenario& sc) {
                "expect", "include"});
     auto& s = sc.spec;
     s.name = read_text(require(root, "name", ""), "name");
+    // The name is the output folder's (out/NAME): a path in it would write elsewhere.
+    if (s.name.find('/') != std::string::npos || s.name.find('\\') != std::string::npos || s.name[0] == '.' ||
+        s.name.size() > 100)
+        fail_at(require(root, "name", "").where,
+                fmt::format("key 'name': '{}' is not a plain name: it names the output folder out/NAME, so it may not "
+                            "contain '/' or '\\', start with '.' or be longer than 100 characters (to write "
+                            "elsewhere, use --out)",
+                            s.name.size() > 100 ? s.name.substr(0, 40) + "..." : s.name));
     s.duration_s = read_number(require(root, "duration_s", ""), "duration_s", 1e-6, 1e7, "seconds, > 0");
     if (const Node* n = root.find("seed")) {
         const double v = read_number(*n, "seed", 0, 9.007199254740992e15, "a whole number >= 0");
@@ -181,7 +190,14 @@ void read_analysis(const Node& n, Scenario& sc) {
         if (c.is_relative()) c = std::filesystem::path(from.empty() ? s.base_dir : from) / c;
         if (!std::filesystem::exists(c))
             fail_at(v->where, fmt::format("key 'analysis.calibration': no such file {} (write one with emu calibrate)", c.string()));
+        // Read now, so that a bad file stops the run before it starts instead of its PC side.
+        try {
+            (void)host::read_calibration(c.string());
+        } catch (const std::exception& e) {
+            fail_at(v->where, fmt::format("key 'analysis.calibration': {}", e.what()));
+        }
         p.calibration_path = c.string();
+        p.calibration_label = v->scalar;
     }
     std::vector<std::string> names;
     for (const auto& f : host::filter_registry()) names.push_back(f.name);
@@ -191,8 +207,15 @@ void read_analysis(const Node& n, Scenario& sc) {
         std::vector<std::string> pnames;
         for (const auto& ps : info.params) pnames.push_back(ps.name);
         only_keys(*v, "analysis.params (of filter " + p.filter + ")", pnames);
-        for (const auto& kv : v->map)
-            p.params.values[kv.first] = read_number(kv.second, "analysis.params." + kv.first, -1e12, 1e12, "a number");
+        for (const auto& kv : v->map) {
+            const auto spec = std::find_if(info.params.begin(), info.params.end(), [&](const host::ParamSpec& ps) { return ps.name == kv.first; });
+            const double x = read_number(kv.second, "analysis.params." + kv.first, spec->min_value, spec->max_value,
+                                         spec->meaning);
+            if (spec->whole && x != std::floor(x))
+                fail_at(kv.second.where, fmt::format("key 'analysis.params.{}': {} is not a whole number ({})", kv.first,
+                                                     kv.second.scalar, spec->meaning));
+            p.params.values[kv.first] = x;
+        }
     }
     if (const Node* v = n.find("motion")) p.motion = read_bool(*v, "analysis.motion");
     if (const Node* v = n.find("score_from_s")) p.score_from_s = read_number(*v, "analysis.score_from_s", 0, 1e7, "seconds");

@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "tools/host/input_file.hpp"
+
 namespace emu::cli {
 
 namespace {
@@ -14,7 +16,24 @@ Where where_of(const std::string& file, const YAML::Mark& m) {
     return {file, m.line + 1, m.column + 1};
 }
 
-Node convert(const YAML::Node& y, const std::string& file) {
+// A scenario is a few hundred nodes; YAML aliases can make a 1 KB file name billions (each
+// *alias is a copy here). Past this many the file is refused before it is expanded.
+constexpr std::size_t kMaxNodes = 100000;
+// A scenario file is a few KB; anything near this is not one (/dev/zero, a log, a binary).
+constexpr std::uintmax_t kMaxFileBytes = 1 << 20;
+
+struct Converter {
+    std::string file;
+    std::size_t nodes = 0;
+    Node convert(const YAML::Node& y);
+};
+
+Node Converter::convert(const YAML::Node& y) {
+    if (++nodes > kMaxNodes)
+        fail_at(where_of(file, y.Mark()),
+                fmt::format("the YAML expands to more than {} values (aliases that repeat aliases?): a scenario "
+                            "needs a few hundred",
+                            kMaxNodes));
     Node n;
     n.where = where_of(file, y.Mark());
     switch (y.Type()) {
@@ -30,14 +49,14 @@ Node convert(const YAML::Node& y, const std::string& file) {
                 for (const auto& existing : n.map)
                     if (existing.first == key)
                         fail_at(where_of(file, kv.first.Mark()), fmt::format("key '{}' appears twice", key));
-                Node child = convert(kv.second, file);
+                Node child = convert(kv.second);
                 child.key_where = where_of(file, kv.first.Mark());
                 n.map.emplace_back(key, std::move(child));
             }
             break;
         case YAML::NodeType::Sequence:
             n.kind = Node::Kind::list;
-            for (const auto& item : y) n.list.push_back(convert(item, file));
+            for (const auto& item : y) n.list.push_back(convert(item));
             break;
         default: n.kind = Node::Kind::null; break;
     }
@@ -65,8 +84,16 @@ Node* Node::find(const std::string& key) {
     return nullptr;
 }
 
+void check_input_file(const std::string& path, std::uintmax_t max_bytes, const std::string& what) {
+    try {
+        host::check_input_file(path, max_bytes, what);
+    } catch (const host::InputFileError& e) {
+        throw ScenarioError(fmt::format("{}: error: {}", e.shown_path, e.reason));
+    }
+}
+
 Node parse_yaml_file(const std::string& path) {
-    if (!std::filesystem::exists(path)) throw ScenarioError(fmt::format("{}: error: no such file", path));
+    check_input_file(path, kMaxFileBytes, "a scenario file (YAML, a few KB)");
     YAML::Node y;
     try {
         y = YAML::LoadFile(path);
@@ -75,7 +102,7 @@ Node parse_yaml_file(const std::string& path) {
     } catch (const YAML::BadFile&) {
         throw ScenarioError(fmt::format("{}: error: cannot read the file", path));
     }
-    return convert(y, path);
+    return Converter{path}.convert(y);
 }
 
 Node parse_yaml_value(const std::string& text, const Where& where) {
@@ -85,7 +112,7 @@ Node parse_yaml_value(const std::string& text, const Where& where) {
     } catch (const YAML::ParserException& e) {
         fail_at(where, fmt::format("value '{}' is not valid YAML: {}", text, e.msg));
     }
-    Node n = convert(y, where.file);
+    Node n = Converter{where.file}.convert(y);
     // Every node of a --set value is at the --set.
     struct Fix {
         static void run(Node& n, const Where& w) {

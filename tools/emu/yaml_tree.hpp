@@ -3,6 +3,7 @@
 // place (docs/scenarios.md, Errors). yaml-cpp parses; this keeps the provenance.
 #pragma once
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -37,7 +38,12 @@ struct Node {
     Node* find(const std::string& key);
 };
 
-// Parses a YAML file (throws ScenarioError "FILE:LINE:COL: error: not valid YAML: ...").
+// Throws ScenarioError "PATH: error: ..." unless path is a regular file of at most max_bytes
+// (a folder, a device such as /dev/zero, a name too long, a file far too big); `what` says
+// what was expected there.
+void check_input_file(const std::string& path, std::uintmax_t max_bytes, const std::string& what);
+// Parses a YAML file (throws ScenarioError "FILE:LINE:COL: error: not valid YAML: ..."), at most
+// 1 MiB and 100 000 values once aliases are expanded.
 Node parse_yaml_file(const std::string& path);
 // Parses a YAML value given on the command line (--set key=value).
 Node parse_yaml_value(const std::string& text, const Where& where);

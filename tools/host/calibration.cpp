@@ -1,3 +1,5 @@
+#include "tools/host/output_file.hpp"
+#include "tools/host/input_file.hpp"
 #include "tools/host/calibration.hpp"
 
 #include <algorithm>
@@ -48,6 +50,11 @@ nlohmann::ordered_json vec_json(const Eigen::Vector3d& v) { return nlohmann::ord
 }  // namespace
 
 Calibration read_calibration(const std::string& path) {
+    try {
+        check_input_file(path, 64 * 1024, "a calibration file (JSON, written by emu calibrate)");
+    } catch (const InputFileError& e) {
+        throw CalibrationError(e.what());
+    }
     std::ifstream f(path);
     if (!f) throw CalibrationError(fmt::format("{}: cannot open", path));
     nlohmann::json j;
@@ -56,6 +63,10 @@ Calibration read_calibration(const std::string& path) {
     } catch (const std::exception& e) {
         throw CalibrationError(fmt::format("{}: not valid JSON: {}", path, e.what()));
     }
+    return calibration_from_json(j, path);
+}
+
+Calibration calibration_from_json(const nlohmann::json& j, const std::string& path) {
     if (!j.is_object()) throw CalibrationError(fmt::format("{}: expected a JSON object", path));
     Calibration c;
     for (const auto& [k, v] : j.items()) {
@@ -69,14 +80,20 @@ Calibration read_calibration(const std::string& path) {
     return c;
 }
 
-void write_calibration(const std::string& path, const Calibration& c) {
+nlohmann::ordered_json calibration_json(const Calibration& c) {
     nlohmann::ordered_json j = nlohmann::ordered_json::object();
     if (c.accel) j["accel"] = {{"offset_g", vec_json(c.accel->offset)}, {"scale", vec_json(c.accel->scale)}};
     if (c.gyro) j["gyro"] = {{"offset_dps", vec_json(c.gyro->offset)}, {"scale", vec_json(c.gyro->scale)}};
-    std::ofstream f(path);
-    if (!f) throw CalibrationError(fmt::format("{}: cannot write", path));
-    f << j.dump(2) << "\n";
-    if (!f) throw CalibrationError(fmt::format("{}: write failed", path));
+    return j;
+}
+
+void write_calibration(const std::string& path, const Calibration& c) {
+    const nlohmann::ordered_json j = calibration_json(c);
+    try {
+        write_text_file(path, j.dump(2) + "\n");
+    } catch (const std::runtime_error& e) {
+        throw CalibrationError(e.what());
+    }
 }
 
 ImuSeries apply_calibration(const ImuSeries& s, const Calibration& c) {

@@ -18,6 +18,8 @@
 
 #include <array>
 #include <optional>
+
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -45,6 +47,10 @@ struct Calibration {
 
 // Reads cal.json; throws CalibrationError naming the file and the key on any problem.
 Calibration read_calibration(const std::string& path);
+// The same from JSON already read (summary.json's pc.calibration_values); `path` names it in errors.
+Calibration calibration_from_json(const nlohmann::json& j, const std::string& path);
+// cal.json's content: the parts present.
+nlohmann::ordered_json calibration_json(const Calibration& cal);
 // Writes cal.json with the parts present. Throws CalibrationError if it cannot.
 void write_calibration(const std::string& path, const Calibration& cal);
 // The series with the calibration applied to each sample (parts absent: unchanged). The clipped

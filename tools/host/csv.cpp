@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "tools/host/input_file.hpp"
+
 namespace emu::host {
 
 std::size_t CsvTable::column(const std::string& name) const {
@@ -33,14 +35,31 @@ std::vector<double> CsvTable::values(const std::string& name) const {
 }
 
 CsvTable read_csv(const std::string& path) {
+    try {
+        check_input_file(path, kMaxCsvBytes, "a CSV file");
+    } catch (const InputFileError& e) {
+        throw CsvError(e.what());
+    }
     std::ifstream f(path);
     if (!f) throw CsvError(fmt::format("{}: cannot open", path));
     CsvTable t;
     t.path = path;
     std::string line;
     std::size_t line_no = 0;
-    while (std::getline(f, line)) {
+    // Lines are read into a bounded buffer: one 1 GB "line" must not take gigabytes.
+    std::vector<char> buf(kMaxCsvLine + 2);
+    for (;;) {
+        f.getline(buf.data(), static_cast<std::streamsize>(buf.size()));
+        if (f.bad()) throw CsvError(fmt::format("{}:{}: read error", path, line_no + 1));
+        if (f.fail() && f.gcount() == static_cast<std::streamsize>(buf.size()) - 1)
+            throw CsvError(fmt::format("{}:{}: a line longer than {} characters; a row of these files is a few hundred",
+                                       path, line_no + 1, kMaxCsvLine));
+        if (f.fail() && f.gcount() == 0) break;  // end of file
+        line.assign(buf.data());
+        const bool last = f.eof();
+        f.clear();
         ++line_no;
+        if (last && line.empty()) break;
         if (!line.empty() && line.back() == '\r') line.pop_back();
         if (line.empty() || line[0] == '#') continue;
         std::vector<std::string> cells;
@@ -50,6 +69,9 @@ CsvTable read_csv(const std::string& path) {
         if (!line.empty() && line.back() == ',') cells.emplace_back();
         if (t.columns.empty()) {
             t.columns = cells;
+            if (cells.size() > kMaxCsvColumns)
+                throw CsvError(fmt::format("{}:{}: {} columns, more than the {} any of these files has", path, line_no,
+                                           cells.size(), kMaxCsvColumns));
             continue;
         }
         if (cells.size() != t.columns.size())

@@ -2,6 +2,8 @@
 // columns found by name, so extra columns are ignored and order does not matter.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,6 +26,11 @@ struct CsvError : std::runtime_error {
 };
 
 // Throws CsvError "<path>:<line>: ..." on a missing file, a short row or a non-number.
+// Bounds (issue #13: a 1 GB line, /dev/zero): a regular file of at most kMaxCsvBytes, lines of
+// at most kMaxCsvLine characters, at most kMaxCsvColumns columns; beyond them CsvError says so.
+inline constexpr std::uintmax_t kMaxCsvBytes = std::uintmax_t{4} << 30;  // an 8 h truth.csv is ~300 MB
+inline constexpr std::size_t kMaxCsvLine = 64 * 1024;
+inline constexpr std::size_t kMaxCsvColumns = 1000;
 CsvTable read_csv(const std::string& path);
 
 }  // namespace emu::host

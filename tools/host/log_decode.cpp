@@ -1,3 +1,4 @@
+#include "tools/host/input_file.hpp"
 #include "tools/host/log_decode.hpp"
 
 #include <algorithm>
@@ -99,6 +100,12 @@ std::string tick_ranges(const std::vector<std::uint32_t>& t) {
 std::vector<std::uint8_t> read_file_bytes(const std::string& path) {
     // One read of the whole file (an 8 MiB image byte by byte through istreambuf_iterator is
     // slow, and ASan mistakes that iterator's stack use after SystemC's coroutines for an overflow).
+    // A folder or /dev/zero is refused before its "size" is allocated (issue #13).
+    try {
+        check_input_file(path, 64u << 20, "a flash image (8 MiB) or a UART capture");
+    } catch (const InputFileError& e) {
+        throw DecodeError(e.what());
+    }
     std::ifstream f(path, std::ios::binary | std::ios::ate);
     if (!f) throw DecodeError(fmt::format("{}: cannot open", path));
     const std::streamoff size = f.tellg();

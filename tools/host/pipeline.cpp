@@ -206,7 +206,9 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
     pc["gyro_rate_hz"] = number_or_null(tb.gyro_rate_hz);
     pc["rows"] = imu.samples.size();
     pc["samples_clipped"] = {{"accel", rows_clipped(imu, SensorKind::accel)}, {"gyro", rows_clipped(imu, SensorKind::gyro)}};
-    pc["calibration"] = have_cal ? o.calibration_path : "";
+    pc["calibration"] = !have_cal ? "" : o.calibration_label.empty() ? o.calibration_path : o.calibration_label;
+    // The values themselves: the run folder says what it was decoded with, wherever it is read.
+    if (have_cal) pc["calibration_values"] = calibration_json(cal);
     write_ticks_csv((fs::path(dir) / "ticks.csv").string(), log);
 
     Json out = Json::object();

@@ -26,6 +26,9 @@ struct PipelineOptions {
     std::string source = "auto";        // auto | uart | flash
     Timebase timebase = Timebase::resample;
     std::string calibration_path;       // "" = none (cal.json of `emu calibrate`)
+    // What summary.json's pc.calibration says: the path as the scenario wrote it (relative to
+    // the scenario's file), so that a run from another folder gives the same bytes; "" = the path.
+    std::string calibration_label;
     std::string filter = kDefaultFilter; // `emu fuse --list`
     FilterParams params;
     Mount mount;                        // the scenario's mount

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -79,7 +80,9 @@ std::string Figure::write_data(const std::string& suffix, const std::string& hea
         std::fputc('\n', f.get());
     }
     if (std::ferror(f.get())) throw PlotError(fmt::format("{}: write failed", path));
-    return gp_string(path);
+    // Named from the script's own folder (run() makes gnuplot cd there): the folder may be
+    // moved or renamed (emu run writes it in a staging folder) and the script still runs.
+    return gp_string(std::filesystem::path(path).filename().string());
 }
 
 std::string Figure::preamble(double height_scale) const {
@@ -92,7 +95,7 @@ std::string Figure::preamble(double height_scale) const {
         "set key top right box opaque\n"
         "set offsets 0, 0, graph 0.22, 0\n"          // headroom for the key above the curves
         "set lmargin 17\nset rmargin 14\n",            // panels of a multiplot share their x extent
-        options->width_px, h, gp_string(png()));
+        options->width_px, h, gp_string(std::filesystem::path(png()).lexically_relative(dir).string()));
 }
 
 void Figure::run(const std::string& script) const {
@@ -100,7 +103,13 @@ void Figure::run(const std::string& script) const {
     {
         std::ofstream f(gp);
         if (!f) throw PlotError(fmt::format("{}: cannot write", gp));
-        f << script << "unset output\n";
+        // gnuplot resolves names from its working folder: the script first goes to its own (ARG0
+        // is the script's path as gnuplot was given it), so `gnuplot ANY/PATH/NAME.gp` works.
+        const std::string self = name + ".gp";
+        f << fmt::format("# Names below are relative to this script's folder: gnuplot {} works from any folder.\n"
+                         "if (strlen(ARG0) > strlen('{}')) cd ARG0[1:strlen(ARG0) - strlen('{}')]\n",
+                         self, self, self)
+          << script << "unset output\n";
         if (!f) throw PlotError(fmt::format("{}: write failed", gp));
     }
     const std::string cmd = sh_quote(options->gnuplot) + " " + sh_quote(gp) + " 2>" + sh_quote(log);

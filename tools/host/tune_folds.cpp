@@ -130,7 +130,10 @@ TuneFold run_fold(const std::string& dir, const Mount& mount, double score_from_
         throw std::invalid_argument(fmt::format("{}: orientation.baselines.gyro.inclination_rmse_deg is not a number: the "
                                                 "gyro alone gave no figure, so the run has no reference for the loss",
                                                 summary_path.string()));
-    if (!cal_path.empty() && !fs::exists(cal_path))
+    // The calibration the run used: its values in summary.json (pc.calibration_values), else (a
+    // folder from before they were recorded) the file pc.calibration names, from here.
+    const Json* cal_values = s.contains("pc") && s["pc"].contains("calibration_values") ? &s["pc"]["calibration_values"] : nullptr;
+    if (!cal_path.empty() && !cal_values && !fs::exists(cal_path))
         throw std::invalid_argument(fmt::format(
             "{}: its calibration (pc.calibration) {} is not found from here: run emu tune from the folder emu run "
             "was run from (the repository's root for the shipped scenarios)", summary_path.string(), cal_path));
@@ -138,7 +141,10 @@ TuneFold run_fold(const std::string& dir, const Mount& mount, double score_from_
     std::string decoded_from;
     const DecodedLog log = decode_run_source(dir, source, decoded_from);
     Calibration cal;
-    if (!cal_path.empty()) cal = read_calibration(cal_path);
+    if (cal_values)
+        cal = calibration_from_json(*cal_values, summary_path.string() + ": pc.calibration_values");
+    else if (!cal_path.empty())
+        cal = read_calibration(cal_path);
     const ImuSeries imu =
         to_imu(log, tb_name == "seed" ? Timebase::seed : Timebase::resample, cal_path.empty() ? nullptr : &cal);
     const std::vector<ImuSeries> parts = split_segments(imu, log);

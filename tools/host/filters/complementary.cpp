@@ -58,7 +58,7 @@ FilterInfo complementary_info() {
     FilterInfo i;
     i.name = "complementary";
     i.description = "first-order complementary filter on roll and pitch (Higgins 1975), crossover tau_s";
-    i.params = {{"tau_s", 1.0, "time constant of the crossover, s (Colton 2007 suggests ~1 s for slow motion)"}};
+    i.params = {{"tau_s", 1.0, "time constant of the crossover, s (Colton 2007 suggests ~1 s for slow motion)", 0.001, 1000}};
     i.make = [](const ParamValues& p) { return std::make_unique<Complementary>(p); };
     return i;
 }

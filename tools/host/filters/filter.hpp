@@ -60,11 +60,15 @@ public:
     }
 };
 
-// One tunable parameter, with its default and where the default comes from.
+// One tunable parameter, with its default and where the default comes from, and the values it
+// can take (resolve_params refuses others: a negative gain or noise gives nonsense that looks
+// like a result, and a zero time constant divides by zero). Most are magnitudes, >= 0.
 struct ParamSpec {
     std::string name;
     double default_value;
     std::string meaning;  // with unit and source, one line
+    double min_value = 0, max_value = 1e6;
+    bool whole = false;   // a switch or a count: whole numbers only
 };
 
 // Values given with --param name=value; the filter's defaults fill the rest.

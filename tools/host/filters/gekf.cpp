@@ -129,13 +129,13 @@ FilterInfo gekf_info() {
     i.name = "gekf";
     i.description = "error-state EKF: gravity direction with adaptive trust, gyro-bias states (our design)";
     i.params = {
-        {"gyro_noise_dps", 0.1, "gyro white noise and model error, deg/s/√Hz (IMU-3000 datasheet: 0.01; tuned)"},
+        {"gyro_noise_dps", 0.1, "gyro white noise and model error, deg/s/√Hz (IMU-3000 datasheet: 0.01; tuned)", 1e-9, 1e6},
         {"bias_rw_dps_s", 0.002, "gyro bias random walk, deg/s/√s (tuned)"},
-        {"accel_noise", 0.1, "accelerometer direction noise at rest, rad per 100 Hz sample (tuned)"},
+        {"accel_noise", 0.1, "accelerometer direction noise at rest, rad per 100 Hz sample (tuned)", 1e-9, 1e6},
         {"k_f", 30.0, "extra direction noise per g of | |f| − 1 g |, rad/g (tuned)"},
         {"k_w", 0.03, "extra direction noise per deg/s of rate, rad/(deg/s) (tuned)"},
         {"f_deadband_g", 0.0, "| |f| − 1 g | below this counts as 0 (for uncalibrated data, e.g. 0.05), g"},
-        {"f_reject_g", 0.5, "skip the update when | |f| − 1 g | exceeds this, g"},
+        {"f_reject_g", 0.5, "skip the update when | |f| − 1 g | exceeds this, g", 0, 100},
         {"p0_att_deg", 5.0, "initial attitude standard deviation, deg"},
         {"p0_bias_dps", 1.0, "initial gyro-bias standard deviation, deg/s"},
         {"bias_max_dps", 10.0, "bias estimates are clamped to ±this, deg/s"},

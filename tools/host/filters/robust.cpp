@@ -434,20 +434,20 @@ FilterInfo robust_info() {
     i.name = "robust";
     i.description = "gyro strapdown, accelerometer averaged in the gyro frame, clipped-gyro aware (our design)";
     i.params = {
-        {"tau_s", 3.0, "accelerometer averaging time in steady state, s (VQF's tauAcc: 3)"},
-        {"accel_tilt_noise_deg", 5.0, "apparent-tilt noise of one 100 Hz accelerometer sample, deg"},
+        {"tau_s", 3.0, "accelerometer averaging time in steady state, s (VQF's tauAcc: 3)", 0.01, 1000},
+        {"accel_tilt_noise_deg", 5.0, "apparent-tilt noise of one 100 Hz accelerometer sample, deg", 1e-6, 180},
         {"k_f", 3.0, "extra apparent-tilt noise per g of recent | |f| − 1 g |, rad/g (tuned; 1: the bare geometry)"},
         {"clip_rate_sigma_dps", 1000.0, "while the gyro is clipped, the attitude's uncertainty grows this fast, deg/s"},
         {"bridge_sigma", 0.5, "uncertainty of a bridged rotation, as a fraction of it"},
         {"clip_rate_max_dps", 2000.0, "a bridge's top is at most this far beyond full scale, deg/s"},
-        {"f_window_s", 0.3, "how long | |f| − 1 g | is remembered in the apparent-tilt noise, s"},
+        {"f_window_s", 0.3, "how long | |f| − 1 g | is remembered in the apparent-tilt noise, s", 0.001, 1000},
         {"rest_gyro_dps", 2.0, "rest: rate within this of its 0.5 s mean, deg/s (VQF: 2)"},
         {"rest_accel_g", 0.05, "rest: specific force within this of its 0.5 s mean, g (VQF: 0.5 m/s²)"},
-        {"rest_s", 1.5, "rest: that long, s (VQF: 1.5)"},
-        {"bias_tau_s", 3.0, "at rest the bias follows the mean rate with this time constant, s"},
-        {"smooth", 1.0, "1: also run backward over the recording and combine (offline); 0: the forward pass alone, as on a device"},
-        {"p0_deg", 1.0, "uncertainty of the start attitude (the first sample's tilt), deg"},
-        {"gyro_delay_s", 0.004, "the gyro's samples lag the accelerometer's by this much (its filter's group delay), s"},
+        {"rest_s", 1.5, "rest: that long, s (VQF: 1.5)", 0.01, 1000},
+        {"bias_tau_s", 3.0, "at rest the bias follows the mean rate with this time constant, s", 0.01, 1e6},
+        {"smooth", 1.0, "1: also run backward over the recording and combine (offline); 0: the forward pass alone, as on a device", 0, 1, true},
+        {"p0_deg", 1.0, "uncertainty of the start attitude (the first sample's tilt), deg", 0, 180},
+        {"gyro_delay_s", 0.004, "the gyro's samples lag the accelerometer's by this much (its filter's group delay), s", -0.1, 0.1},
         {"bias_motion_tau_s", 30.0, "in motion the bias takes up the tilt correction's rate with this time constant, s (0: off)"},
         {"bias_max_dps", 10.0, "bias estimates are clamped to ±this, deg/s"},
     };

@@ -125,11 +125,11 @@ FilterInfo seed_ekf_info() {
     i.name = "seed_ekf";
     i.description = "the seed's 7-state quaternion EKF (section 6.4, Bachmann 2001), printing errors corrected";
     i.params = {
-        {"tau_s", 0.5, "time constant of the limb-rate process model, s (seed §6.4.4: τ = 0.5 s)"},
+        {"tau_s", 0.5, "time constant of the limb-rate process model, s (seed §6.4.4: τ = 0.5 s)", 0.001, 1000},
         {"D", 1.0, "variance (PSD) of the process white noise w, (rad/s)²·s; Q_ω = D/(2τ)(1 − e^(−2δ/τ)) "
                    "(Bachmann 2001; the seed prints no value: 1 gives a 1 rad/s stationary rate spread)"},
-        {"r_rate", 0.2, "measurement variance of the gyro rate, (rad/s)² (seed §6.4.4 R)"},
-        {"r_quat", 1e-5, "measurement variance of each accelerometer quaternion component (seed §6.4.4 R)"},
+        {"r_rate", 0.2, "measurement variance of the gyro rate, (rad/s)² (seed §6.4.4 R)", 1e-12, 1e6},
+        {"r_quat", 1e-5, "measurement variance of each accelerometer quaternion component (seed §6.4.4 R)", 1e-12, 1e6},
         {"p0", 1.0, "initial covariance P0 = p0·I (not given by the seed)"},
     };
     i.has_p_trace = true;

@@ -51,8 +51,8 @@ ImuStimulus stimulus_of(const Trajectory& traj, const Mount& mount) {
     const Eigen::Matrix3d c_sb = sensor_from_body(mount);
     ImuStimulus s;
     s.specific_force_g = [&traj, c_sb](double t) -> Eigen::Vector3d { return c_sb * traj.at(t).f_b_g; };
-    s.angular_rate_dps = [&traj, c_sb](double t) -> Eigen::Vector3d { return c_sb * traj.at(t).omega_b_dps; };
-    s.temperature_c = [&traj](double t) { return traj.at(t).temperature_c; };
+    s.angular_rate_dps = [&traj, c_sb](double t) -> Eigen::Vector3d { return c_sb * traj.omega_b_dps(t); };
+    s.temperature_c = [&traj](double t) { return traj.temperature_c(t); };
     return s;
 }
 

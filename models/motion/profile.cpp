@@ -80,6 +80,15 @@ public:
         return s;
     }
 
+    // at(t_s).omega_b_dps from the attitude alone, with at()'s operations.
+    Eigen::Vector3d omega_b_dps(double t_s) const override {
+        if (items_.empty()) return Eigen::Vector3d::Zero();
+        const JQ qj = attitude_at(t_s);
+        const Eigen::Quaterniond w = qj.val().conjugate() * qj.d1();
+        return 2 * w.vec() / kDeg;
+    }
+    double temperature_c(double) const override { return kTemperature_c; }
+
 private:
     PoseJ pose_at(double t) const {
         if (t < 0) return items_.front().seg->at(J(0.0, 0.0, 0.0));  // held: no derivatives
@@ -92,6 +101,20 @@ private:
         const PoseJ a = k == 0 ? it.seg->at(J(0.0, 0.0, 0.0)) : items_[k - 1].seg->at(J(t - items_[k - 1].start, 1.0, 0.0));
         const J s = smoothstep(tau / it.blend);
         return {nlerp(a.q, b.q, s), a.p + s * (b.p - a.p)};
+    }
+
+    // pose_at(t).q, each segment asked for its attitude only.
+    JQ attitude_at(double t) const {
+        if (t < 0) return items_.front().seg->attitude(J(0.0, 0.0, 0.0));
+        std::size_t k = 0;
+        while (k + 1 < items_.size() && items_[k + 1].start <= t) ++k;
+        const Item& it = items_[k];
+        const J tau(t - it.start, 1.0, 0.0);
+        JQ b = it.seg->attitude(tau);
+        if (it.blend <= 0 || tau.v >= it.blend) return b;
+        const JQ a = k == 0 ? it.seg->attitude(J(0.0, 0.0, 0.0))
+                            : items_[k - 1].seg->attitude(J(t - items_[k - 1].start, 1.0, 0.0));
+        return nlerp(a, b, smoothstep(tau / it.blend));
     }
 
     std::vector<Item> items_;

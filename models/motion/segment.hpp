@@ -27,6 +27,9 @@ class Segment {
 public:
     virtual ~Segment() = default;
     virtual PoseJ at(J tau) const = 0;
+    // at(tau).q, for a caller that needs no position (the gyro's samples); a segment whose
+    // position costs more than its attitude computes it alone, giving the same doubles.
+    virtual JQ attitude(J tau) const { return at(tau).q; }
     double duration_s = 0;
 };
 

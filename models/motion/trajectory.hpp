@@ -51,6 +51,10 @@ public:
     virtual ~Trajectory() = default;
     virtual State at(double t_s) const = 0;
     virtual double duration_s() const = 0;
+    // Single fields of at(t_s), equal to them to the bit, for the chips' samples (each asks
+    // for one quantity at its own instants); a trajectory may compute them alone.
+    virtual Eigen::Vector3d omega_b_dps(double t_s) const { return at(t_s).omega_b_dps; }
+    virtual double temperature_c(double t_s) const { return at(t_s).temperature_c; }
 };
 
 // One motion segment as a scenario names it, e.g. {type: "walk", numbers: {cadence_spm: 105,

@@ -130,24 +130,47 @@ public:
         J fwd = (kWaistAp_g * g0 / (w_step_ * w_step_)) * sin(th) - shocks(t, 0, T_step_, sv, tr * kWaistApShock_g * g0 * sv * sv);
         J lat = -ml_amp_ * sin(ths);
         JV d{speed_ * E + e * fwd, e * lat, -(e * up)};
-        const J yaw = e * (kWaistYaw_deg * kDeg) * cos(ths);
-        if (waist_) {
-            const J roll = e * (kWaistRoll_deg * kDeg) * sin(ths);
-            const J pitch = e * (kWaistPitch_deg * kDeg) * sin(th);
-            return {rot_z(heading_ + yaw) * rot_y(pitch) * rot_x(roll), JV::constant(p0_) + rh * d};
-        }
+        if (waist_) return {waist_attitude(e, th, ths), JV::constant(p0_) + rh * d};
         // Wrist: arm pendulum, opposite to the ipsilateral leg (left arm furthest back at left heel strike).
-        const double swing = kArmSwing_deg * std::clamp(speed_ / kArmRefSpeed, 0.5, 1.5);
-        const J beta = e * (kDeg * (kArmMean_deg + side_ * swing * cos(ths)));
+        const J beta = arm_angle(e, ths);
         const JV arm{kArm_m * sin(beta), 0.0, kArm_m * (cos(beta) - 1.0)};
-        return {rot_z(heading_ + yaw) * rot_y(beta), JV::constant(p0_) + rh * (d + arm)};
+        return {wrist_attitude(e, ths, beta), JV::constant(p0_) + rh * (d + arm)};
+    }
+
+    // The attitude alone, as at() computes it (the same operations, so the same doubles): the
+    // gyro samples it at 1 kHz and needs no position.
+    JQ attitude(J t) const override {
+        const J e = window(t, duration_s, ramp_);
+        const J th = w_step_ * t, ths = 0.5 * th;
+        if (ankle_) return ankle_attitude(e, ankle_phase(t));
+        if (waist_) return waist_attitude(e, th, ths);
+        return wrist_attitude(e, ths, arm_angle(e, ths));
     }
 
 private:
+    J yaw(J e, J ths) const { return e * (kWaistYaw_deg * kDeg) * cos(ths); }
+    JQ waist_attitude(J e, J th, J ths) const {
+        const J roll = e * (kWaistRoll_deg * kDeg) * sin(ths);
+        const J pitch = e * (kWaistPitch_deg * kDeg) * sin(th);
+        return rot_z(heading_ + yaw(e, ths)) * rot_y(pitch) * rot_x(roll);
+    }
+    J arm_angle(J e, J ths) const {
+        const double swing = kArmSwing_deg * std::clamp(speed_ / kArmRefSpeed, 0.5, 1.5);
+        return e * (kDeg * (kArmMean_deg + side_ * swing * cos(ths)));
+    }
+    JQ wrist_attitude(J e, J ths, J beta) const { return rot_z(heading_ + yaw(e, ths)) * rot_y(beta); }
+    // Stride phase of this ankle, 0 at its heel strike (the right strikes half a stride after the left).
+    double ankle_offset() const { return side_ > 0 ? 0.5 : 0.0; }
+    J ankle_phase(J t) const { return frac(0.5 * f_step_ * t - ankle_offset()); }
+    JQ ankle_attitude(J e, J phi) const {
+        const J gamma = e * (shank_scale_ * kDeg) * shank_(phi);
+        return rot_z(heading_) * rot_y(gamma);
+    }
+
     PoseJ ankle(J t, J e, J E, const Eigen::Matrix3d& rh) const {
-        const double off = side_ > 0 ? 0.5 : 0.0;  // right heel strikes half a stride after the left
+        const double off = ankle_offset();
         const double f_stride = 0.5 * f_step_, stride = 2 * step_;
-        const J phi = frac(f_stride * t - off);
+        const J phi = ankle_phase(t);
         // Forward: still in stance until heel-off (at 0.5), one stride on by heel strike.
         const J h = phi.v < 0.5 ? J(0.0) : smoothstep((phi - 0.5) / 0.5);
         const J fwd = speed_ * E + e * (stride * (h - phi));
@@ -155,8 +178,7 @@ private:
         const double sa = kAnkleShockSigma_s;
         const J up = e * (lift + shocks(t, off / f_stride, 1 / f_stride, sa, kAnklePeak_g * g0 * sa * sa));
         const JV d{fwd, 0.0, -up};
-        const J gamma = e * (shank_scale_ * kDeg) * shank_(phi);
-        return {rot_z(heading_) * rot_y(gamma), JV::constant(p0_) + rh * d};
+        return {ankle_attitude(e, phi), JV::constant(p0_) + rh * d};
     }
 
     Eigen::Quaterniond q0_;

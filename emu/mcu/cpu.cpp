@@ -330,28 +330,12 @@ sc_time Cpu::time_to_next_boundary() const {
     return to_next;
 }
 
-void Cpu::sync_if_due() {
-    // Also at each quantum: a loop with no SFR traffic must still let the kernel reach the
-    // end of the run (DESIGN.md, Time: "a quantum boundary").
-    if (!ctx_.cpu_stepped.empty()) {
-        // step_peripherals' own first test, inline: at most boundaries no step is due yet.
-        sc_time at;
-        if (earliest_peripheral(at) && at <= local_time()) step_peripherals();
-    }
-    if (offset_ >= quantum_ || time_to_pending_activity() <= offset_) sync();
+void Cpu::end_disi() {
+    disi_active_ = false;
+    ctx_.intc.set_disi_status(false);
 }
 
-void Cpu::instruction_boundary() {
-    sync_if_due();
-    // INTCON2.DISI reads 1 while a DISI window is open (FRM section 8).
-    if (disi_active_ && local_time() >= disi_until_) {
-        disi_active_ = false;
-        ctx_.intc.set_disi_status(false);
-    }
-    if (reset_pending_) throw ResetRequest{};
-    // take_interrupts' own first test, inline: nothing pending and enabled at most boundaries.
-    if (ctx_.intc.highest().priority > 0) take_interrupts();
-}
+void Cpu::throw_reset() { throw ResetRequest{}; }
 
 void Cpu::take_interrupts() {
     for (;;) {

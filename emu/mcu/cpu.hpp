@@ -143,7 +143,17 @@ private:
     }
     void charge(std::uint64_t cycles) { offset_ += cycles_time(cycles); }
     void sync();
-    void sync_if_due();
+    // Inline: it runs at every SFR access (cpu.cpp, instruction_boundary).
+    void sync_if_due() {
+        // Also at each quantum: a loop with no SFR traffic must still let the kernel reach the
+        // end of the run (DESIGN.md, Time: "a quantum boundary").
+        if (!ctx_.cpu_stepped.empty()) {
+            // step_peripherals' own first test: at most boundaries no step is due yet.
+            sc_core::sc_time at;
+            if (earliest_peripheral(at) && at <= local_time()) step_peripherals();
+        }
+        if (offset_ >= quantum_ || time_to_pending_activity() <= offset_) sync();
+    }
     // Peripherals the CPU steps itself (context.hpp, CpuStepped).
     sc_core::sc_time next_peripheral_step() const;  // absolute; sc_max_time() if none
     // A word, frame or bus event still in progress on any of them, CPU- or kernel-stepped:
@@ -251,7 +261,18 @@ private:
     bool ends_on_kernel_event_ = false;
     sc_core::sc_time quantum_;  // see quantum in cpu.cpp
     std::uint64_t loops_skipped_ = 0;
-    void instruction_boundary();  // sync if due, take pending interrupts, honour reset requests
+    // Sync if due, take pending interrupts, honour reset requests. Inline: every SFR access
+    // runs it, and at most of them none of the three has anything to do.
+    void instruction_boundary() {
+        sync_if_due();
+        // INTCON2.DISI reads 1 while a DISI window is open (FRM section 8).
+        if (disi_active_ && local_time() >= disi_until_) end_disi();
+        if (reset_pending_) throw_reset();
+        // take_interrupts' own first test: nothing pending and enabled at most boundaries.
+        if (ctx_.intc.highest().priority > 0) take_interrupts();
+    }
+    void end_disi();
+    [[noreturn]] void throw_reset();
     void take_interrupts();
     void dispatch(int irq, int priority);
     void set_power(PowerMode m);

@@ -236,8 +236,6 @@ void SpiMaster::update_stat() {
     if (enabled()) {
         // Standard mode: SPITBF = TXB full, SPIRBF = RXB full. Enhanced mode: SPITBF = no free
         // TX slot, SPIRBF = the last free RX slot filled (chips.md 4.5; DS39881E p.145, FAMILY).
-        // (std::deque::size() is arithmetic on its nodes: standard mode, read on every poll,
-        // needs only empty().)
         const bool enh = enhanced();
         if (enh ? tx_.size() >= kFifoDepth : !tx_.empty()) v |= STAT_SPITBF;
         if (enh ? rx_.size() >= kFifoDepth : !rx_.empty()) v |= STAT_SPIRBF;

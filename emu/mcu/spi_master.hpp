@@ -14,7 +14,7 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
+#include <stdexcept>
 #include <functional>
 #include <string>
 
@@ -147,8 +147,30 @@ private:
     Sfr* con2_ = nullptr;
     Sfr* buf_ = nullptr;
 
-    std::deque<std::uint16_t> tx_;  // TXB (standard) or TX FIFO (enhanced)
-    std::deque<std::uint16_t> rx_;  // RXB (standard) or RX FIFO (enhanced)
+    // A buffer of at most kFifoDepth words (a write beyond tx_capacity() / a word beyond
+    // rx_capacity() is refused before push_back), as a ring: std::deque's push and pop were a
+    // tenth of an SPI byte's host cost.
+    class WordFifo {
+    public:
+        bool empty() const { return n_ == 0; }
+        std::size_t size() const { return n_; }
+        std::uint16_t front() const { return w_[head_]; }
+        void push_back(std::uint16_t v) {
+            if (n_ == kFifoDepth) throw std::logic_error("SpiMaster: word buffer overrun");
+            w_[(head_ + n_++) % kFifoDepth] = v;
+        }
+        void pop_front() {
+            head_ = (head_ + 1) % kFifoDepth;
+            --n_;
+        }
+        void clear() { head_ = n_ = 0; }
+
+    private:
+        std::uint16_t w_[kFifoDepth] = {};
+        std::size_t head_ = 0, n_ = 0;
+    };
+    WordFifo tx_;  // TXB (standard) or TX FIFO (enhanced)
+    WordFifo rx_;  // RXB (standard) or RX FIFO (enhanced)
     std::uint16_t last_rx_ = 0;     // what SPIxBUF reads when nothing is buffered
 
     bool shifting_ = false;

@@ -21,6 +21,20 @@ void check_profile(const std::vector<SegmentSpec>& segs, const char* what) {
     std::vector<double> times;
     for (int i = 0; i <= 3000; ++i) times.push_back(T * i / 3000.0 + 1e-4);
     Mismatch worst;
+    // The single fields the chips ask for (Trajectory::omega_b_dps, temperature_c) are at()'s
+    // to the bit, in blends and before the start too: the gyro's samples use them
+    // (docs/performance.md, issue #12 third pass).
+    int field_mismatches = 0;
+    for (double t : {-1.0, 0.0, 0.25, 0.5, 0.999}) times.push_back(t);
+    for (double t : times) {
+        const State s = tr->at(t);
+        const Eigen::Vector3d w = tr->omega_b_dps(t);
+        if (!(w.x() == s.omega_b_dps.x() && w.y() == s.omega_b_dps.y() && w.z() == s.omega_b_dps.z()) ||
+            tr->temperature_c(t) != s.temperature_c)
+            ++field_mismatches;
+    }
+    CAPTURE(what);
+    CHECK(field_mismatches == 0);
     for (double t : times) {
         if (t < 1e-4) continue;
         const Mismatch mm = consistency(*tr, t);
@@ -30,7 +44,6 @@ void check_profile(const std::vector<SegmentSpec>& segs, const char* what) {
         worst.a = std::max(worst.a, mm.a);
         worst.f = std::max(worst.f, mm.f);
     }
-    CAPTURE(what);
     CHECK(worst.omega < 1e-5);
     CHECK(worst.alpha < 1e-3);
     CHECK(worst.v < 1e-5);

@@ -89,6 +89,11 @@ public:
     // a reset or the kernel can change next_step() (the CPU caches it in between).
     virtual bool owns_sfr(std::uint16_t address) const = 0;
     virtual bool repeats_loops() const { return false; }  // implements repeat_loop
+    // false: no loop that includes the access just made could be repeated (repeat_loop would
+    // refuse any loop whose periods began with it), so the CPU keeps no loop history across it;
+    // asked after every access to the peripheral's registers. true is always safe: it only
+    // costs the history (Cpu::note_access_loop).
+    virtual bool loop_possible() const { return true; }
     virtual std::uint64_t repeat_loop(const LoopAccess* /*loop*/, int /*n_accesses*/,
                                       const sc_core::sc_time& /*period*/, std::uint64_t /*max_n*/) {
         return 0;

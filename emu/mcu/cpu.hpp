@@ -251,6 +251,7 @@ private:
     void note_access(bool write, std::uint16_t address, std::uint16_t value, std::uint16_t mask, const void* site,
                      std::uint64_t ff_before) {
         if (address >= sizeof loop_sfr_ || !loop_sfr_[address]) break_loop();
+        else if (!ctx_.cpu_stepped[stepped_owner_[address] - 1u]->loop_possible()) break_loop();
         else note_access_loop(write, address, value, mask, site, ff_before);
     }
     void note_access_loop(bool write, std::uint16_t address, std::uint16_t value, std::uint16_t mask,

@@ -400,6 +400,7 @@ void SpiMaster::start_next(const sc_time& t) {
 void SpiMaster::complete_word(const sc_time& t_end) {
     const std::uint16_t in = exchange_word(sr_word_, sr_mode16_, sr_start_, t_end);
     shifting_ = false;
+    last_words_alike_ = words_done_ > 0 && sr_word_ == last_word_out_ && in == last_word_in_;
     ++words_done_;
     last_word_end_ = t_end;
     last_word_out_ = sr_word_;
@@ -627,6 +628,7 @@ void SpiMaster::reset(const sc_time& t) {
     shifting_ = false;
     frozen_ = false;
     words_done_ = 0;
+    last_words_alike_ = false;
     reported_ = 0;
     power_ = PowerMode::run;
     drive_sck_idle(t);  // SPIEN = 0 after reset: releases the pin

@@ -62,6 +62,11 @@ public:
     // (SpiTarget::spi_repeatable).
     bool owns_sfr(std::uint16_t address) const override;
     bool repeats_loops() const override { return true; }
+    // repeat_loop takes only loops of one word per period, each word the same out and in: with
+    // the last two words different, no loop found from here on could start before the next
+    // word (the page-program and read bytes of the logger, where the CPU's loop history was
+    // 8 % of a walk tick).
+    bool loop_possible() const override { return last_words_alike_; }
     std::uint64_t repeat_loop(const LoopAccess* loop, int n_accesses, const sc_core::sc_time& period,
                               std::uint64_t max_n) override;
 
@@ -183,6 +188,7 @@ private:
     // The last word completed: when, what went out (after DISSDO / routing) and what came in.
     sc_core::sc_time last_word_end_;
     std::uint16_t last_word_out_ = 0, last_word_in_ = 0;
+    bool last_words_alike_ = false;  // the last word went out and came in as the one before
     PowerMode power_ = PowerMode::run;
 
     TimedEvent completion_;

@@ -87,6 +87,10 @@ TEST_CASE("fast paths: walk (logger, SST25 BUSY waits, I2C, PC side) gives the s
     // The fast paths were taken: the polled SPI/I2C events and the BUSY waits cost no kernel
     // round trip (measured over 5 s: 51 syncs against 75 532).
     CHECK(fast * 100 < slow);
+    // The loop skip took the BUSY waits (52 248 RDSR periods in 5 s before the loop history was
+    // kept only where a loop can be repeated, CpuStepped::loop_possible; 51 912 after: each
+    // wait is found two periods later).
+    CHECK(timing(scratch() / "walk-fast")["loop_periods_skipped"].get<std::uint64_t>() > 50000);
 }
 
 TEST_CASE("fast paths: walk with both traces gives the same traces without them") {

@@ -181,7 +181,7 @@ void Imu3000::update_pin(const sc_time& t) {
 // Everything timed that is not an internal tick, in time order, up to and including `upto`.
 void Imu3000::due_events(const sc_time& upto) {
     for (;;) {
-        sc_time best = sc_core::sc_max_time();
+        sc_time best = never_;
         int which = 0;
         if (pulse_active_ && pulse_end_ <= upto && pulse_end_ < best) best = pulse_end_, which = 1;
         if (imu_rdy_pending_ && imu_rdy_at_ <= upto && imu_rdy_at_ < best) best = imu_rdy_at_, which = 2;
@@ -203,7 +203,7 @@ void Imu3000::due_events(const sc_time& upto) {
 // Kernel events only where something must happen without a host access: the INT pin (if
 // connected and a source is enabled) and the aux master's bursts (DESIGN.md: compute, don't tick).
 void Imu3000::reschedule() {
-    sc_time next = sc_core::sc_max_time();
+    sc_time next = never_;
     const std::uint8_t en = regs_[INT_CFG] & INT_SOURCES;
     const bool pin = int_net_ != nullptr;
     if (running() && (aux_master_on() || (pin && (en & (ST_RAW_RDY | ST_I2C_MST_ERR)))))
@@ -211,7 +211,7 @@ void Imu3000::reschedule() {
     if (pin && pulse_active_) next = std::min(next, pulse_end_);
     if (pin && imu_rdy_pending_ && (en & ST_IMU_RDY)) next = std::min(next, imu_rdy_at_);
     if (aux_pending_ && pin && (en & ST_I2C_MST_ERR)) next = std::min(next, aux_pending_burst_.end);
-    if (next == sc_core::sc_max_time())
+    if (next == never_)
         ev_.cancel();
     else
         ev_.at(next);

@@ -290,6 +290,8 @@ private:
     // Timing generator.
     ChipClock clock_;
     sc_core::sc_time epoch_;
+    // sc_max_time() is a library call; due_events and reschedule ask for it at every host access.
+    const sc_core::sc_time never_ = sc_core::sc_max_time();
     double tint_s_ = 1.0 / 8000;
     std::uint64_t next_k_ = 1;
     std::uint64_t phase_k_ = 0;  // samples at ticks k with (k - phase_k_) % (div + 1) == 0

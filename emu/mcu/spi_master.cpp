@@ -236,8 +236,6 @@ void SpiMaster::update_stat() {
     if (enabled()) {
         // Standard mode: SPITBF = TXB full, SPIRBF = RXB full. Enhanced mode: SPITBF = no free
         // TX slot, SPIRBF = the last free RX slot filled (chips.md 4.5; DS39881E p.145, FAMILY).
-        // (std::deque::size() is arithmetic on its nodes: standard mode, read on every poll,
-        // needs only empty().)
         const bool enh = enhanced();
         if (enh ? tx_.size() >= kFifoDepth : !tx_.empty()) v |= STAT_SPITBF;
         if (enh ? rx_.size() >= kFifoDepth : !rx_.empty()) v |= STAT_SPIRBF;
@@ -402,6 +400,7 @@ void SpiMaster::start_next(const sc_time& t) {
 void SpiMaster::complete_word(const sc_time& t_end) {
     const std::uint16_t in = exchange_word(sr_word_, sr_mode16_, sr_start_, t_end);
     shifting_ = false;
+    last_words_alike_ = words_done_ > 0 && sr_word_ == last_word_out_ && in == last_word_in_;
     ++words_done_;
     last_word_end_ = t_end;
     last_word_out_ = sr_word_;
@@ -629,6 +628,7 @@ void SpiMaster::reset(const sc_time& t) {
     shifting_ = false;
     frozen_ = false;
     words_done_ = 0;
+    last_words_alike_ = false;
     reported_ = 0;
     power_ = PowerMode::run;
     drive_sck_idle(t);  // SPIEN = 0 after reset: releases the pin

@@ -643,7 +643,11 @@ void Cpu::api_pwrsav(int mode) {
     const bool sleep = mode == EMU_PWRSAV_SLEEP;
     if (mode != EMU_PWRSAV_SLEEP && mode != EMU_PWRSAV_IDLE)
         ctx_.diag.warning(local_time(), "CPU", "pwrsav-operand", fmt::format("PWRSAV #{}: only 0 (Sleep) and 1 (Idle) exist", mode));
-    sync();
+    // Waiting without the kernel (wait_locally): the mode starts at local time. Nothing in the
+    // kernel is due by then (instruction_boundary synchronised otherwise) and every peripheral
+    // takes the power change's time from its argument, so the kernel need not be there first.
+    const bool local = wait_locally();
+    if (!local) sync();
     if (!ctx_.intc.any_enabled())
         ctx_.diag.warning(local_time(), "CPU", "sleep-forever",
                           fmt::format("{} entered with no interrupt enabled (IECx with priority > 0): "
@@ -655,13 +659,13 @@ void Cpu::api_pwrsav(int mode) {
     set_power(sleep ? PowerMode::sleep : PowerMode::idle);
     // An interrupt that coincides with PWRSAV is held off until the mode is entered, then
     // wakes it (FRM, Power-Saving; research item 1): so test after entering.
-    hand_to_kernel(sc_core::sc_max_time());  // e.g. SPI still shifting in Idle
-    while (!ctx_.intc.wake_request() && !reset_pending_) {
-        in_kernel_ = true;
-        wait(ctx_.intc.request_event() | reset_event_);
-        resumed();
+    if (local) {
+        wait_for_wake_locally();
+    } else {
+        hand_to_kernel(sc_core::sc_max_time());  // e.g. SPI still shifting in Idle
+        wait_for_wake_in_kernel();
+        take_back();
     }
-    take_back();
     ++stats_.wakeups;
     (sleep ? stats_.sleep : stats_.idle) += local_time() - t0;
     if (reset_pending_) {
@@ -675,6 +679,55 @@ void Cpu::api_pwrsav(int mode) {
     if (sleep && !(rcon_->value & RCON_VREGS)) offset_ += wake_from_sleep;
     set_power(PowerMode::run);
     instruction_boundary();
+}
+
+void Cpu::wait_for_wake_in_kernel() {
+    // The kernel runs every step (the handed-over peripherals' too) until a wake request or a
+    // reset; the CPU resumes at the kernel's time of it.
+    ctx_.intc.set_cpu_waiting(true);
+    while (!ctx_.intc.wake_request() && !reset_pending_) {
+        in_kernel_ = true;
+        wait(ctx_.intc.request_event() | reset_event_);
+        resumed();
+    }
+    ctx_.intc.set_cpu_waiting(false);
+}
+
+void Cpu::wait_for_wake_locally() {
+    // Sleep or Idle with the next wake-up found without the kernel where the CPU can: while
+    // the next thing that can happen is a CPU-stepped peripheral's step (the UART
+    // transmitter in Idle, which keeps its clock unless USIDL: PIC24F FRM DS39698A section 10,
+    // Power-Saving Features; DS39940 UxMODE.USIDL; in Sleep its BRG stops and only a frame
+    // already in the TSR ends, uart.hpp), the CPU moves its local time to that step and runs
+    // it, exactly as the kernel would have (context.hpp, CpuStepped: nothing else can act
+    // before it), then tests for a wake request again. The logger's transfer waits in Idle for
+    // U1TX's interrupt after each character: 7.8 M characters, each a kernel round trip when
+    // the kernel ran the step. When the kernel's next activity comes first, the CPU catches
+    // the kernel up to local time and waits there as before.
+    for (;;) {
+        if (ctx_.intc.wake_request() || reset_pending_) return;
+        sc_time at;
+        CpuStepped* first = earliest_peripheral(at);
+        if (first) {
+            if (at < local_time()) at = local_time();  // not expected: steps due by now have run
+            const sc_time ahead = at - now_;
+            // Strictly before the kernel's next activity (a step at the same instant as a kernel
+            // event is the kernel's to order), before the run's end, within the quantum.
+            if (ahead < time_to_pending_activity() && at < ctx_.horizon && ahead <= quantum_) {
+                offset_ = ahead;
+                const std::size_t i = min_index_;  // first's index (earliest_peripheral)
+                first->step(at);
+                refresh_step(i);
+                ++idle_steps_;
+                continue;
+            }
+        }
+        sync();  // the kernel to local time: nothing is due before it
+        if (ctx_.intc.wake_request() || reset_pending_) return;
+        hand_to_kernel(sc_core::sc_max_time());
+        wait_for_wake_in_kernel();
+        take_back();
+    }
 }
 
 Cpu::PowerTimes Cpu::power_times() const {

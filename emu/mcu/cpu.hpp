@@ -122,6 +122,8 @@ public:
     // where the CPU is suspended depends on the quantum. Set before the run starts.
     void set_ends_on_kernel_event(bool on) { ends_on_kernel_event_ = on; }
     std::uint64_t loops_skipped() const { return loops_skipped_; }  // periods skipped in all
+    // CPU-stepped steps run by a sleeping or idle CPU without the kernel (wait_for_wake_locally).
+    std::uint64_t idle_steps() const { return idle_steps_; }
 
 private:
     struct ResetRequest {};  // thrown through the firmware's frames back to thread()
@@ -255,6 +257,13 @@ private:
     void take_interrupts();
     void dispatch(int irq, int priority);
     void set_power(PowerMode m);
+    // Sleep and Idle (api_pwrsav). Without the kernel where the next wake-up is a CPU-stepped
+    // step: with the fast paths and a run that ends on a kernel event (a bounded sc_start stops
+    // the kernel between events, where a CPU that ran on by itself would be too far).
+    bool wait_locally() const { return fast_paths_ && ends_on_kernel_event_; }
+    void wait_for_wake_locally();
+    void wait_for_wake_in_kernel();
+    std::uint64_t idle_steps_ = 0;
     void trace_state();
     void reset_state();
 

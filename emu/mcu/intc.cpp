@@ -157,7 +157,7 @@ void Intc::update(const sc_core::sc_time& t) {
     }
     const bool was = best_.priority > 0;
     best_ = best;
-    if (!was && best_.priority > 0) {
+    if (!was && best_.priority > 0 && cpu_waiting_) {
         ++kernel_notifications;  // see context.hpp
         request_event_.notify(sc_core::SC_ZERO_TIME);
     }

@@ -41,8 +41,14 @@ public:
     Request highest() const { return best_; }
     // Any pending enabled source with priority > 0: what wakes Sleep and Idle.
     bool wake_request() const { return best_.priority > 0; }
-    // Notified when a wake request appears.
+    // Notified when a wake request appears while the CPU waits for one in the kernel
+    // (set_cpu_waiting): a Sleep or Idle the CPU cannot end by itself. While the CPU runs, or
+    // waits through its own Idle without the kernel (Cpu::api_pwrsav), it tests
+    // wake_request() itself; a notification then would only be a kernel activity at the
+    // current time, which forces the CPU to synchronise (one kernel round trip per character
+    // of an interrupt-driven UART transmission).
     const sc_core::sc_event& request_event() const { return request_event_; }
+    void set_cpu_waiting(bool on) { cpu_waiting_ = on; }
 
     // When the source's request last became pending and enabled (flag and enable both 1): the
     // start of its interrupt latency, which ends at the ISR's first instruction.
@@ -78,6 +84,7 @@ private:
     std::uint16_t pending_[6] = {};             // IFS & IEC at the last update
     std::vector<sc_core::sc_time> pending_since_;
     sc_core::sc_event request_event_;
+    bool cpu_waiting_ = false;
     int current_irq_ = -1, current_level_ = 0;
 };
 

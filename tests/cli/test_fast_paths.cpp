@@ -102,6 +102,29 @@ TEST_CASE("fast paths: a busy-polled UART transmission gives the same bytes with
     CHECK(fast * 20 < slow);
 }
 
+TEST_CASE("fast paths: the logger's transfer, Idle between characters, gives the same files without them") {
+    // full_flash shortened: 40 s recorded, then the PC asks for the log. The logger sends it
+    // waiting in Idle for U1TX's interrupt after each character (uart1_put_idle); the CPU runs
+    // the transmitter's frame ends itself while idle (Cpu::wait_for_wake_locally) instead of a
+    // kernel round trip per character.
+    const fs::path fast = scratch() / "transfer-fast";
+    const auto [fast_syncs, slow_syncs] =
+        compare("transfer", "run " + std::string(EMU_SOURCE_DIR) +
+                                "/scenarios/full_flash.yaml --set duration_s=60 --set 'host=[{at_s: 40, send: \"\\0t\"}]'");
+    const auto summary = nlohmann::json::parse(read_file(fast / "summary.json"));
+    // The transfer came whole (the log and END) and the CPU spent it mostly in Idle.
+    const auto received = summary["uart"]["pc_received_bytes"].get<std::uint64_t>();
+    CHECK(received > 30000);
+    CHECK(summary["cpu"]["idle_fraction"].get<double>() > 0.2);
+    CHECK(summary["cpu"]["isr"]["U1TX"]["count"].get<std::uint64_t>() * 100 > received * 99);
+    const std::string uart = read_file(fast / "uart.bin");
+    CHECK(uart.size() == received);
+    CHECK(uart.substr(uart.size() - 5) == "END\r\n");
+    // One kernel round trip per character without the fast paths; with them, about one per
+    // kernel event (the board's 50 ms monitor, Timer1's 0.1 s tick).
+    CHECK(fast_syncs * 20 < slow_syncs);
+}
+
 TEST_CASE("fast paths: the self-test asleep between Timer1 ticks gives the same files without them") {
     compare("sleep", "run " + std::string(EMU_SOURCE_DIR) + "/bench/sleep_1h.yaml --set duration_s=20");
 }

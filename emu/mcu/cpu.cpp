@@ -366,12 +366,24 @@ void Cpu::take_interrupts() {
 
 void Cpu::dispatch(int irq, int priority) {
     const IrqInfo* info = ctx_.intc.info(irq);
-    const std::string name = info ? info->short_name : fmt::format("IRQ{}", irq);
     const bool alt = ctx_.intc.alternate_vectors();
+    // The handler and the stats entry, looked up once per vector table and firmware load: the
+    // lookups by name (two string-keyed maps) were a third of an interrupt's host cost, and the
+    // logger's transfer takes one interrupt per character.
+    IsrSlot* slot = irq >= 0 && irq < kIsrSlots ? &isr_slots_[irq] : nullptr;
     FirmwareModule::Handler h = nullptr;
-    if (info) h = fw_->handler(alt ? info->alt_isr_name : info->isr_name);
-    if (!h) h = fw_->handler(alt ? "_AltDefaultInterrupt" : "_DefaultInterrupt");
+    if (slot && slot->looked_up[alt]) {
+        h = slot->handler[alt];
+    } else {
+        if (info) h = fw_->handler(alt ? info->alt_isr_name : info->isr_name);
+        if (!h) h = fw_->handler(alt ? "_AltDefaultInterrupt" : "_DefaultInterrupt");
+        if (slot) {
+            slot->handler[alt] = h;
+            slot->looked_up[alt] = true;
+        }
+    }
     if (!h) {
+        const std::string name = info ? info->short_name : fmt::format("IRQ{}", irq);
         // XC16's default handler executes RESET (a stray interrupt resets the part).
         ctx_.diag.error(local_time(), name, "no-isr",
                         fmt::format("interrupt {} (IRQ {}, priority {}) taken but the firmware defines no {} "
@@ -407,7 +419,8 @@ void Cpu::dispatch(int irq, int priority) {
     ctx_.intc.set_current_vector(saved_irq, saved_irq >= 0 ? ipl() : 0);
     last_read_addr_ = 0xFFFF;
     break_loop();
-    auto& s = stats_.isr[name];
+    if (slot && !slot->stats) slot->stats = &stats_.isr[info ? info->short_name : fmt::format("IRQ{}", irq)];
+    auto& s = slot ? *slot->stats : stats_.isr[info ? info->short_name : fmt::format("IRQ{}", irq)];
     if (s.count == 0) s.first = t0;
     if (s.count == 0 || s.start != stats_.resets) s.first_per_start.push_back(t0);
     s.start = stats_.resets;
@@ -834,6 +847,7 @@ void Cpu::thread() {
         }
         if (loaded_fresh_) loaded_fresh_ = false;  // the constructor's load: globals are fresh
         else fw_->load();                         // a reset: reload so C globals start fresh
+        for (IsrSlot& slot : isr_slots_) slot.looked_up[0] = slot.looked_up[1] = false;  // new addresses
         run_firmware();
         if (reset_pending_) {
             kind = reset_kind_;

@@ -256,6 +256,15 @@ private:
     void instruction_boundary();  // sync if due, take pending interrupts, honour reset requests
     void take_interrupts();
     void dispatch(int irq, int priority);
+    // Per vector (IRQ 0..117, DS39940 Table 7-2): the handler for each table (ALTIVT 0, 1) once
+    // looked up in this firmware load, and the ISR's stats entry (std::map nodes do not move).
+    struct IsrSlot {
+        FirmwareModule::Handler handler[2] = {};
+        bool looked_up[2] = {};
+        IsrStats* stats = nullptr;
+    };
+    static constexpr int kIsrSlots = 128;
+    IsrSlot isr_slots_[kIsrSlots];
     void set_power(PowerMode m);
     // Sleep and Idle (api_pwrsav). Without the kernel where the next wake-up is a CPU-stepped
     // step: with the fast paths and a run that ends on a kernel event (a bounded sc_start stops

@@ -33,6 +33,16 @@ Intc::Intc(SfrFile& sfrs, Diagnostics& diag)
     for (const auto& s : sources_) by_irq_[s.irq] = &s;
 
     auto on_change = [this](std::uint16_t, std::uint16_t, const sc_core::sc_time& t) { update(t); };
+    // An IFS or IEC write that leaves every word's pending set (IFS & IEC) as the last update
+    // left it changes nothing update() computes: the request depends only on the pending sets
+    // and the priorities, pending_since only on bits that became pending, the event only on a
+    // request appearing. A driver arms and disarms its source around each wait (the logger's
+    // transfer: IFS0.U1TXIF cleared, IEC0.U1TXIE set and cleared, per character), most often
+    // without a pending change.
+    auto on_flag_or_enable = [this](std::uint16_t, std::uint16_t, const sc_core::sc_time& t) {
+        for (int w = 0; w < 6; ++w)
+            if ((ifs_[w]->value & iec_[w]->value) != pending_[w]) return update(t);
+    };
 
     // IFSx / IECx: one bit per source that exists (IRQ n -> word n/16, bit n%16).
     for (int w = 0; w < 6; ++w) {
@@ -52,8 +62,8 @@ Intc::Intc(SfrFile& sfrs, Diagnostics& diag)
         static const char* iec_names[] = {"IEC0", "IEC1", "IEC2", "IEC3", "IEC4", "IEC5"};
         ifs_[w] = &sfrs.declare({ifs_names[w], static_cast<std::uint16_t>(SFR_IFS0 + 2 * w), 0, ifs_tbl, impl});
         iec_[w] = &sfrs.declare({iec_names[w], static_cast<std::uint16_t>(SFR_IEC0 + 2 * w), 0, iec_tbl, impl});
-        ifs_[w]->on_write = on_change;
-        iec_[w]->on_write = on_change;
+        ifs_[w]->on_write = on_flag_or_enable;
+        iec_[w]->on_write = on_flag_or_enable;
     }
     // IPCx: 3-bit fields at 4*(n%4)+2..4*(n%4); every existing field resets to 4 (100b).
     static const std::uint16_t ipc_addr[] = {

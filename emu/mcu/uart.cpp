@@ -329,7 +329,13 @@ void Uart::start_next(const sc_time& t) {
     }
     tsr_frame_ = f;
     tsr_busy_ = true;
-    tsr_end_ = f.end();
+    // f.end() exactly (start + sc_time(duration_s())), the double-to-sc_time conversion done
+    // once per frame length rather than per character.
+    const int bits = 1 + f.data_bits + (f.parity == 'N' ? 0 : 1) + f.stop_bits;
+    if (!frame_cache_.valid || frame_cache_.bit_time_s != f.bit_time_s || frame_cache_.bits != bits) {
+        frame_cache_ = {true, f.bit_time_s, bits, sc_time(f.duration_s(), sc_core::SC_SEC)};
+    }
+    tsr_end_ = f.start + frame_cache_.duration;
     if (kernel_steps_) notify_at(tx_done_, tsr_end_);
     if (tsr_line_) tsr_line_->begin(f);
     // UTXISEL 00: a character moved to the TSR; 10: ... and the buffer is now empty.

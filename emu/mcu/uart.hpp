@@ -161,6 +161,13 @@ private:
         sc_core::sc_time bit;
     };
     mutable BitCache bit_cache_;
+    struct FrameCache {  // a frame's duration as sc_time, for the bit time and length it had
+        bool valid = false;
+        double bit_time_s = 0;
+        int bits = 0;
+        sc_core::sc_time duration;
+    };
+    FrameCache frame_cache_;
     // Where UxTX goes, as of Pins::routing_generation() tx_gen_ (0: not looked up yet).
     std::uint64_t tx_gen_ = 0;
     emu::Net* tx_net_ = nullptr;

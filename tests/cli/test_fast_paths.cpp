@@ -125,6 +125,16 @@ TEST_CASE("fast paths: the logger's transfer, Idle between characters, gives the
     CHECK(fast_syncs * 20 < slow_syncs);
 }
 
+TEST_CASE("fast paths: the logger's transfer with both traces gives the same traces without them") {
+    // cpu.state (Idle and back per character), U1's FIFO fill and the ISR entries, traced at
+    // the times the CPU gives them while it waits in Idle by itself.
+    const auto [fast_syncs, slow_syncs] =
+        compare("transfer-trace", "run " + std::string(EMU_SOURCE_DIR) +
+                                      "/scenarios/full_flash.yaml --set duration_s=20 --set 'host=[{at_s: 12, send: "
+                                      "\"\\0t\"}]' --set analysis.enabled=false --trace vcd,perfetto");
+    CHECK(fast_syncs * 20 < slow_syncs);
+}
+
 TEST_CASE("fast paths: the self-test asleep between Timer1 ticks gives the same files without them") {
     compare("sleep", "run " + std::string(EMU_SOURCE_DIR) + "/bench/sleep_1h.yaml --set duration_s=20");
 }

@@ -350,12 +350,24 @@ void Cpu::take_interrupts() {
 
 void Cpu::dispatch(int irq, int priority) {
     const IrqInfo* info = ctx_.intc.info(irq);
-    const std::string name = info ? info->short_name : fmt::format("IRQ{}", irq);
     const bool alt = ctx_.intc.alternate_vectors();
+    // The handler and the stats entry, looked up once per vector table and firmware load: the
+    // lookups by name (two string-keyed maps) were a third of an interrupt's host cost, and the
+    // logger's transfer takes one interrupt per character.
+    IsrSlot* slot = irq >= 0 && irq < kIsrSlots ? &isr_slots_[irq] : nullptr;
     FirmwareModule::Handler h = nullptr;
-    if (info) h = fw_->handler(alt ? info->alt_isr_name : info->isr_name);
-    if (!h) h = fw_->handler(alt ? "_AltDefaultInterrupt" : "_DefaultInterrupt");
+    if (slot && slot->looked_up[alt]) {
+        h = slot->handler[alt];
+    } else {
+        if (info) h = fw_->handler(alt ? info->alt_isr_name : info->isr_name);
+        if (!h) h = fw_->handler(alt ? "_AltDefaultInterrupt" : "_DefaultInterrupt");
+        if (slot) {
+            slot->handler[alt] = h;
+            slot->looked_up[alt] = true;
+        }
+    }
     if (!h) {
+        const std::string name = info ? info->short_name : fmt::format("IRQ{}", irq);
         // XC16's default handler executes RESET (a stray interrupt resets the part).
         ctx_.diag.error(local_time(), name, "no-isr",
                         fmt::format("interrupt {} (IRQ {}, priority {}) taken but the firmware defines no {} "
@@ -391,7 +403,8 @@ void Cpu::dispatch(int irq, int priority) {
     ctx_.intc.set_current_vector(saved_irq, saved_irq >= 0 ? ipl() : 0);
     last_read_addr_ = 0xFFFF;
     break_loop();
-    auto& s = stats_.isr[name];
+    if (slot && !slot->stats) slot->stats = &stats_.isr[info ? info->short_name : fmt::format("IRQ{}", irq)];
+    auto& s = slot ? *slot->stats : stats_.isr[info ? info->short_name : fmt::format("IRQ{}", irq)];
     if (s.count == 0) s.first = t0;
     if (s.count == 0 || s.start != stats_.resets) s.first_per_start.push_back(t0);
     s.start = stats_.resets;
@@ -627,7 +640,11 @@ void Cpu::api_pwrsav(int mode) {
     const bool sleep = mode == EMU_PWRSAV_SLEEP;
     if (mode != EMU_PWRSAV_SLEEP && mode != EMU_PWRSAV_IDLE)
         ctx_.diag.warning(local_time(), "CPU", "pwrsav-operand", fmt::format("PWRSAV #{}: only 0 (Sleep) and 1 (Idle) exist", mode));
-    sync();
+    // Waiting without the kernel (wait_locally): the mode starts at local time. Nothing in the
+    // kernel is due by then (instruction_boundary synchronised otherwise) and every peripheral
+    // takes the power change's time from its argument, so the kernel need not be there first.
+    const bool local = wait_locally();
+    if (!local) sync();
     if (!ctx_.intc.any_enabled())
         ctx_.diag.warning(local_time(), "CPU", "sleep-forever",
                           fmt::format("{} entered with no interrupt enabled (IECx with priority > 0): "
@@ -639,13 +656,13 @@ void Cpu::api_pwrsav(int mode) {
     set_power(sleep ? PowerMode::sleep : PowerMode::idle);
     // An interrupt that coincides with PWRSAV is held off until the mode is entered, then
     // wakes it (FRM, Power-Saving; research item 1): so test after entering.
-    hand_to_kernel(sc_core::sc_max_time());  // e.g. SPI still shifting in Idle
-    while (!ctx_.intc.wake_request() && !reset_pending_) {
-        in_kernel_ = true;
-        wait(ctx_.intc.request_event() | reset_event_);
-        resumed();
+    if (local) {
+        wait_for_wake_locally();
+    } else {
+        hand_to_kernel(sc_core::sc_max_time());  // e.g. SPI still shifting in Idle
+        wait_for_wake_in_kernel();
+        take_back();
     }
-    take_back();
     ++stats_.wakeups;
     (sleep ? stats_.sleep : stats_.idle) += local_time() - t0;
     if (reset_pending_) {
@@ -659,6 +676,55 @@ void Cpu::api_pwrsav(int mode) {
     if (sleep && !(rcon_->value & RCON_VREGS)) offset_ += wake_from_sleep;
     set_power(PowerMode::run);
     instruction_boundary();
+}
+
+void Cpu::wait_for_wake_in_kernel() {
+    // The kernel runs every step (the handed-over peripherals' too) until a wake request or a
+    // reset; the CPU resumes at the kernel's time of it.
+    ctx_.intc.set_cpu_waiting(true);
+    while (!ctx_.intc.wake_request() && !reset_pending_) {
+        in_kernel_ = true;
+        wait(ctx_.intc.request_event() | reset_event_);
+        resumed();
+    }
+    ctx_.intc.set_cpu_waiting(false);
+}
+
+void Cpu::wait_for_wake_locally() {
+    // Sleep or Idle with the next wake-up found without the kernel where the CPU can: while
+    // the next thing that can happen is a CPU-stepped peripheral's step (the UART
+    // transmitter in Idle, which keeps its clock unless USIDL: PIC24F FRM DS39698A section 10,
+    // Power-Saving Features; DS39940 UxMODE.USIDL; in Sleep its BRG stops and only a frame
+    // already in the TSR ends, uart.hpp), the CPU moves its local time to that step and runs
+    // it, exactly as the kernel would have (context.hpp, CpuStepped: nothing else can act
+    // before it), then tests for a wake request again. The logger's transfer waits in Idle for
+    // U1TX's interrupt after each character: 7.8 M characters, each a kernel round trip when
+    // the kernel ran the step. When the kernel's next activity comes first, the CPU catches
+    // the kernel up to local time and waits there as before.
+    for (;;) {
+        if (ctx_.intc.wake_request() || reset_pending_) return;
+        sc_time at;
+        CpuStepped* first = earliest_peripheral(at);
+        if (first) {
+            if (at < local_time()) at = local_time();  // not expected: steps due by now have run
+            const sc_time ahead = at - now_;
+            // Strictly before the kernel's next activity (a step at the same instant as a kernel
+            // event is the kernel's to order), before the run's end, within the quantum.
+            if (ahead < time_to_pending_activity() && at < ctx_.horizon && ahead <= quantum_) {
+                offset_ = ahead;
+                const std::size_t i = min_index_;  // first's index (earliest_peripheral)
+                first->step(at);
+                refresh_step(i);
+                ++idle_steps_;
+                continue;
+            }
+        }
+        sync();  // the kernel to local time: nothing is due before it
+        if (ctx_.intc.wake_request() || reset_pending_) return;
+        hand_to_kernel(sc_core::sc_max_time());
+        wait_for_wake_in_kernel();
+        take_back();
+    }
 }
 
 Cpu::PowerTimes Cpu::power_times() const {
@@ -765,6 +831,7 @@ void Cpu::thread() {
         }
         if (loaded_fresh_) loaded_fresh_ = false;  // the constructor's load: globals are fresh
         else fw_->load();                         // a reset: reload so C globals start fresh
+        for (IsrSlot& slot : isr_slots_) slot.looked_up[0] = slot.looked_up[1] = false;  // new addresses
         run_firmware();
         if (reset_pending_) {
             kind = reset_kind_;

@@ -18,6 +18,7 @@
 
 #include "emu/board/imu_board.hpp"
 #include "support/fw_harness.hpp"
+#include "support/scratch.hpp"
 
 using emu::board::AccelBus;
 using emu::board::ImuBoard;
@@ -434,7 +435,7 @@ TEST_CASE("logger: two runs give identical flash and UART output") {
     std::ifstream self("/proc/self/cmdline", std::ios::binary);
     std::string exe;
     std::getline(self, exe, '\0');
-    const std::string dir = "/tmp/emu_logger_det_" + std::to_string(::getpid());
+    const std::string dir = (emu::test::scratch_folder("logger-det")).string();
     std::vector<std::string> files;
     for (int i = 0; i < 2; ++i) {
         const std::string f = dir + "_" + std::to_string(i) + ".bin";

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "models/chips/sst25vf064c.hpp"
+#include "support/scratch.hpp"
 
 using emu::chips::Sst25vf064c;
 using sc_core::sc_time;
@@ -301,7 +302,7 @@ TEST_CASE("sst25vf064c: the security ID has a factory part and a user part locke
 
 TEST_CASE("sst25vf064c: the image saves and loads as an 8 MiB file, a wrong size is refused") {
     namespace fs = std::filesystem;
-    const fs::path dir = fs::temp_directory_path() / ("emu-flash-" + std::to_string(::getpid()));
+    const fs::path dir = emu::test::scratch_folder("flash");
     fs::create_directories(dir);
     Rig a;
     a.unprotect();

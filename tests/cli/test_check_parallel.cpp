@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include "support/scratch.hpp"
 
 namespace fs = std::filesystem;
 
@@ -19,11 +20,7 @@ struct Out {
     std::string out, err;
 };
 
-fs::path scratch() {
-    const fs::path d = fs::temp_directory_path() / ("emu-check-parallel-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-}
+fs::path scratch() { return emu::test::scratch_folder("check-parallel"); }
 
 std::string slurp(const fs::path& p) {
     std::stringstream ss;

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "emu/sim/checks.hpp"
+#include "support/scratch.hpp"
 
 namespace fs = std::filesystem;
 
@@ -26,7 +27,7 @@ struct Out {
 };
 
 Out sh(const std::string& args) {
-    const fs::path log = fs::temp_directory_path() / ("emu-checks-" + std::to_string(::getpid()) + ".txt");
+    const fs::path log = emu::test::scratch_folder("checks") / "log.txt";
     const int status = std::system((std::string(EMU_BINARY) + " " + args + " > " + log.string() + " 2>&1").c_str());
     std::stringstream ss;
     ss << std::ifstream(log).rdbuf();
@@ -36,7 +37,7 @@ Out sh(const std::string& args) {
 const std::string walk = std::string(EMU_SOURCE_DIR) + "/scenarios/walk.yaml";
 
 nlohmann::json run_walk(const std::string& extra, int want_exit) {
-    const fs::path out = fs::temp_directory_path() / ("emu-checks-out-" + std::to_string(::getpid()));
+    const fs::path out = emu::test::scratch_folder("checks") / "out";
     fs::remove_all(out);
     // Three seconds of standing: walk.yaml's inclination_beats is a claim about its whole minute
     // (its own run is checked by "every shipped scenario passes its expectations"), so it is off
@@ -178,10 +179,10 @@ TEST_CASE("checks: interrupt latency and nesting are measured and can fail") {
     // fw_nesting lets a priority-5 source preempt a priority-3 ISR: nesting 2 fails a limit of 1.
     const auto n = sh("run " + std::string(EMU_SOURCE_DIR) + "/scenarios/selftest.yaml -q --firmware fw_nesting "
                       "--set duration_s=0.05 --set expect.max_isr_nesting=1 --out " +
-                      (fs::temp_directory_path() / "emu-checks-nesting").string());
+                      (emu::test::scratch_folder("checks") / "nesting").string());
     CAPTURE(n.text);
     nlohmann::json ns;
-    std::ifstream(fs::temp_directory_path() / "emu-checks-nesting" / "summary.json") >> ns;
+    std::ifstream(emu::test::scratch_folder("checks") / "nesting" / "summary.json") >> ns;
     CHECK(ns["checks"]["max_isr_nesting"]["value"] == 2);
     CHECK_FALSE(ns["checks"]["max_isr_nesting"]["pass"].get<bool>());
 }
@@ -216,7 +217,7 @@ TEST_CASE("checks: a supply dropout resets the device, the seed's erase-at-start
     // every chip restarts from power-up, then the firmware starts again from main().
     const std::string dropout = "--set 'device.battery.dropouts=[{at_s: 2.05, duration_s: 0.3}]' --set expect.brown_outs=1 "
                                 "--set expect.findings_errors=1 --set expect.min_sleep_fraction=0.5";
-    const fs::path out = fs::temp_directory_path() / ("emu-checks-out-" + std::to_string(::getpid()));
+    const fs::path out = emu::test::scratch_folder("checks") / "out";
     const auto keep = run_walk(dropout, 0);
     CHECK(keep["cpu"]["resets"] == 1);
     CHECK(keep["checks"]["brown_outs"]["value"] == 1);
@@ -301,7 +302,7 @@ TEST_CASE("checks: gyro FIFO fill, sleep, battery life and straddling records ea
     CHECK_FALSE(st["checks"]["flash_straddling_records"]["pass"].get<bool>());
     CHECK(st["flash"]["hazard_count"] == 0);
     // Firmware that busy-polls the UART instead of sleeping.
-    const fs::path out = fs::temp_directory_path() / ("emu-checks-busy-" + std::to_string(::getpid()));
+    const fs::path out = emu::test::scratch_folder("checks") / "busy";
     const auto r = sh("run " + std::string(EMU_SOURCE_DIR) + "/scenarios/selftest.yaml -q --firmware selftest_busy_uart "
                       "--set duration_s=2 --set expect.min_sleep_fraction=0.9 --out " + out.string());
     CHECK(r.exit_code == 1);
@@ -390,7 +391,7 @@ TEST_CASE("checks: every run carries the baselines' inclination, scored as the m
 }
 
 TEST_CASE("checks: an unknown baseline in inclination_beats is an error naming the key, the file and line, and the valid names") {
-    const fs::path dir = fs::temp_directory_path() / ("emu-checks-beats-" + std::to_string(::getpid()));
+    const fs::path dir = emu::test::scratch_folder("checks") / "beats";
     fs::create_directories(dir);
     const fs::path bad = dir / "bad.yaml";
     std::ofstream(bad) << "include: " << walk << "\nexpect:\n  inclination_beats: [gyro, kalman]\n";

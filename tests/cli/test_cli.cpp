@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/scratch.hpp"
 #include "support/sanitizer.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,11 +24,7 @@ struct Result {
     std::string output;  // stdout and stderr
 };
 
-fs::path scratch() {
-    const fs::path d = fs::temp_directory_path() / ("emu-cli-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-}
+fs::path scratch() { return emu::test::scratch_folder("cli"); }
 
 Result run_emu(const std::string& args) {
     const fs::path log = scratch() / "log.txt";

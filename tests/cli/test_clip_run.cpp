@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tools/host/imu_series.hpp"
+#include "support/scratch.hpp"
 
 namespace fs = std::filesystem;
 
@@ -20,7 +21,7 @@ namespace {
 
 // Runs `emu run SCENARIO -q ARGS` into a fresh folder; returns its summary.json (and the folder).
 nlohmann::json run(const std::string& scenario, const std::string& args, fs::path& out) {
-    out = fs::temp_directory_path() / ("emu-clip-" + std::to_string(::getpid()));
+    out = emu::test::scratch_folder("clip") / "out";
     fs::remove_all(out);
     const fs::path log = out.string() + ".txt";
     const std::string cmd = std::string(EMU_BINARY) + " run " + EMU_SOURCE_DIR + "/scenarios/" + scenario + " -q " +

@@ -15,16 +15,13 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include "support/scratch.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch() {
-    const fs::path d = fs::temp_directory_path() / ("emu-fast-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-}
+fs::path scratch() { return emu::test::scratch_folder("fast"); }
 
 int run_emu(const std::string& env, const std::string& args, std::string* output = nullptr) {
     const fs::path log = scratch() / "log.txt";

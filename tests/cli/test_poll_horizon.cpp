@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/fw_harness.hpp"
+#include "support/scratch.hpp"
 
 namespace {
 
@@ -46,7 +47,7 @@ TEST_CASE("poll at the horizon: walk.yaml ending inside the logger's I2C or SPI 
     const std::string walk = std::string(EMU_SOURCE_DIR) + "/scenarios/walk.yaml";
     for (const std::string d : {"2.603", "2.607", "2.60225"}) {
         CAPTURE(d);
-        const auto out = std::filesystem::temp_directory_path() / ("emu-poll-" + std::to_string(::getpid()));
+        const auto out = emu::test::scratch_folder("poll") / "out";
         std::filesystem::remove_all(out);
         const std::string cmd = std::string(EMU_BINARY) + " run " + walk + " -q --set duration_s=" + d + " --out " + out.string() + " > /dev/null 2>&1";
         const int status = std::system(cmd.c_str());

@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/scratch.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -23,11 +25,7 @@ struct Out {
     std::string text;
 };
 
-fs::path scratch() {
-    const fs::path d = fs::temp_directory_path() / ("emu-keys-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-}
+fs::path scratch() { return emu::test::scratch_folder("keys"); }
 
 Out sh(const std::string& args) {
     const fs::path log = scratch() / "log.txt";

@@ -14,6 +14,7 @@
 
 #include <sys/wait.h>
 #include <unistd.h>
+#include "support/scratch.hpp"
 
 namespace test_decode {
 
@@ -153,7 +154,7 @@ inline std::size_t uart_accel_data(std::size_t gyro_len, const std::string& befo
 
 // Files and the emu binary for the end-to-end tests.
 inline std::string tmp_path(const std::string& name) {
-    return "/tmp/emu_host_decode_" + std::to_string(::getpid()) + "_" + name;
+    return (emu::test::scratch_folder("host-decode") / name).string();
 }
 
 inline void write_bytes(const std::string& path, const Bytes& b) {

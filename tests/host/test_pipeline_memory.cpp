@@ -16,6 +16,7 @@
 #include "tools/host/csv.hpp"
 #include "tools/host/pipeline.hpp"
 #include "tools/host/truth_table.hpp"
+#include "support/scratch.hpp"
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
@@ -30,7 +31,7 @@ std::string slurp(const fs::path& p) {
 }
 
 fs::path scratch(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("emu-pipeline-mem-" + std::to_string(::getpid())) / name;
+    const fs::path d = emu::test::scratch_folder("pipeline-mem") / name;
     fs::remove_all(d);
     fs::create_directories(d.parent_path());
     return d;

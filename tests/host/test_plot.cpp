@@ -15,6 +15,7 @@
 
 #include "tools/host/motion_params.hpp"
 #include "tools/host/plot.hpp"
+#include "support/scratch.hpp"
 
 namespace {
 
@@ -120,7 +121,7 @@ bool is_png(const std::string& bytes) { return bytes.size() > 8 && bytes.compare
 }  // namespace
 
 TEST_CASE("plot: every figure of a synthetic run folder is a real PNG, and the same folder gives the same files") {
-    const std::string dir = "/tmp/emu_host_test_plot_run";
+    const std::string dir = (emu::test::scratch_folder("plot") / "run").string();
     make_run(dir);
     const auto r = emu::host::make_plots(dir, dir + "/plots");
     CHECK(r.skipped.empty());
@@ -141,7 +142,7 @@ TEST_CASE("plot: every figure of a synthetic run folder is a real PNG, and the s
 }
 
 TEST_CASE("plot: figures whose inputs are missing are skipped with the reason") {
-    const std::string dir = "/tmp/emu_host_test_plot_partial";
+    const std::string dir = (emu::test::scratch_folder("plot") / "partial").string();
     make_run(dir);
     std::remove((dir + "/trace.json").c_str());
     std::remove((dir + "/motion.csv").c_str());
@@ -157,7 +158,7 @@ TEST_CASE("plot: figures whose inputs are missing are skipped with the reason") 
 }
 
 TEST_CASE("plot: bad input and a missing gnuplot give messages that say what to do") {
-    const std::string dir = "/tmp/emu_host_test_plot_bad";
+    const std::string dir = (emu::test::scratch_folder("plot") / "bad").string();
     make_run(dir);
     emu::host::PlotOptions o;
     o.gnuplot = "/nonexistent/gnuplot";

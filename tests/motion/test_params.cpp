@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "motion_helpers.hpp"
+#include "support/scratch.hpp"
 
 using namespace emu::motion;
 using namespace motion_test;
@@ -78,8 +79,9 @@ TEST_CASE("motion: every parameter error throws MotionError naming the key and t
 }
 
 TEST_CASE("motion: bad replay files throw MotionError on the file key with the line") {
-    char tmpl[] = "/tmp/emu_motion_params_XXXXXX";
-    const std::string dir = mkdtemp(tmpl);
+    static int n = 0;  // a fresh folder each call, as mkdtemp gave
+    const std::string dir = (emu::test::scratch_folder("motion-params") / std::to_string(n++)).string();
+    std::filesystem::create_directories(dir);
     auto write = [&](const char* name, const char* text) {
         std::ofstream(dir + "/" + name) << text;
         return seg("replay", {}, {{"file", name}});

@@ -10,6 +10,7 @@
 
 #include "motion_helpers.hpp"
 #include "tools/host/broad_columns.hpp"
+#include "support/scratch.hpp"
 
 using namespace emu::motion;
 using namespace motion_test;
@@ -17,10 +18,11 @@ using namespace motion_test;
 namespace {
 
 std::string temp_dir() {
-    char tmpl[] = "/tmp/emu_motion_replay_XXXXXX";
-    const char* d = mkdtemp(tmpl);
-    REQUIRE(d != nullptr);
-    return d;
+    // A fresh folder each call, as mkdtemp gave, inside the process's scratch folder.
+    static int n = 0;
+    const auto d = emu::test::scratch_folder("motion-replay") / std::to_string(n++);
+    std::filesystem::create_directories(d);
+    return d.string();
 }
 
 // Write t_s, qw..qz, ax_g.., gx_dps.. (sensor frame) at rate_hz from tr.

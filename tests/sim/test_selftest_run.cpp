@@ -10,11 +10,12 @@
 #include <string>
 
 #include "emu/sim/run.hpp"
+#include "support/scratch.hpp"
 
 namespace fs = std::filesystem;
 
 TEST_CASE("selftest: banner and echo reach the PC, I2C and SPI targets see every tick, the CPU sleeps") {
-    const fs::path dir = fs::temp_directory_path() / ("emu-selftest-" + std::to_string(::getpid()));
+    const fs::path dir = emu::test::scratch_folder("selftest");
     fs::create_directories(dir);
     emu::sim::RunSpec spec;
     spec.name = "selftest_e2e";

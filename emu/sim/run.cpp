@@ -220,7 +220,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     host::RunInMemory mem;
     mem.uart = &r.uart;
     mem.flash = board->flash_image();
-    mem.truth = [&](double keep_to_s) -> const host::TruthTable& {
+    mem.truth = [&](double keep_to_s) -> host::TruthTable& {
         if (!truth_written) {
             const Cost::Lap lap{truth_in_pc};
             truth_written = true;

@@ -124,7 +124,7 @@ TEST_CASE("pipeline: truth rows kept short of what a step asks for: the pipeline
     REQUIRE_FALSE(table.complete());
     int asked = 0;
     emu::host::RunInMemory mem;
-    mem.truth = [&](double) -> const emu::host::TruthTable& {
+    mem.truth = [&](double) -> emu::host::TruthTable& {
         ++asked;
         return table;
     };

@@ -40,27 +40,64 @@ Eigen::Quaterniond attitude_at(const std::vector<AttitudeSample>& att, double t,
     return att[j].q_nb.slerp(u, att[j + 1].q_nb);
 }
 
-// Velocity by trapezoidal integration of a over [i0, i1] from v(i0) = 0.
-void integrate_velocity(const std::vector<double>& t, const std::vector<Vec3>& a, std::size_t i0, std::size_t i1,
-                        std::vector<Vec3>& v) {
-    v[i0].setZero();
-    for (std::size_t i = i0 + 1; i <= i1; ++i) v[i] = v[i - 1] + trapezoid(a[i - 1], a[i], t[i] - t[i - 1]);
+// Velocity by trapezoidal integration of the acceleration over [i0, i1] from v(i0) = 0, in
+// the samples themselves (t_s and accel_n_mps2 set).
+void integrate_velocity(std::vector<MotionSample>& m, std::size_t i0, std::size_t i1) {
+    m[i0].vel_n_mps.setZero();
+    for (std::size_t i = i0 + 1; i <= i1; ++i)
+        m[i].vel_n_mps = m[i - 1].vel_n_mps + trapezoid(m[i - 1].accel_n_mps2, m[i].accel_n_mps2, m[i].t_s - m[i - 1].t_s);
 }
 
 // Drift subtraction (seed 2.5; Sabatini et al., IEEE TBME 52(3) 2005, seed ref [13]): the
 // velocity is zero at both ends of a cycle, so what the integration left at the end is drift,
 // assumed to have grown linearly in time (a constant acceleration error) and removed as a ramp.
-void remove_linear_drift(const std::vector<double>& t, std::size_t i0, std::size_t i1, std::vector<Vec3>& v) {
-    const Vec3 drift = v[i1];
-    const double span = t[i1] - t[i0];
+void remove_linear_drift(std::vector<MotionSample>& m, std::size_t i0, std::size_t i1) {
+    const Vec3 drift = m[i1].vel_n_mps;
+    const double span = m[i1].t_s - m[i0].t_s;
     if (span <= 0) return;
-    for (std::size_t i = i0; i <= i1; ++i) v[i] -= drift * ((t[i] - t[i0]) / span);
+    for (std::size_t i = i0; i <= i1; ++i) m[i].vel_n_mps -= drift * ((m[i].t_s - m[i0].t_s) / span);
 }
 
-std::vector<Vec3> positions(const std::vector<double>& t, const std::vector<Vec3>& v) {
-    std::vector<Vec3> p(v.size(), Vec3::Zero());
-    for (std::size_t i = 1; i < v.size(); ++i) p[i] = p[i - 1] + trapezoid(v[i - 1], v[i], t[i] - t[i - 1]);
-    return p;
+// Displacement by trapezoidal integration of the velocity from the first sample.
+void positions(std::vector<MotionSample>& m) {
+    if (m.empty()) return;
+    m[0].pos_n_m.setZero();
+    for (std::size_t i = 1; i < m.size(); ++i)
+        m[i].pos_n_m = m[i - 1].pos_n_m + trapezoid(m[i - 1].vel_n_mps, m[i].vel_n_mps, m[i].t_s - m[i - 1].t_s);
+}
+
+// The rest detector of detect_rest on the samples' times, |ω| and a_N.
+std::vector<std::pair<std::size_t, std::size_t>> rests_of(const std::vector<double>& t, const std::vector<double>& rate,
+                                                          const std::vector<Vec3>& a_n, const MotionOptions& o) {
+    const std::size_t n = t.size();
+    std::vector<double> dev(n);
+    for (std::size_t i = 0; i < n; ++i) dev[i] = a_n[i].norm();
+    std::vector<bool> still(n, false);
+    const double half = 0.5 * o.rest_window_s;
+    std::size_t lo = 0, hi = 0;  // the centred window [lo, hi)
+    for (std::size_t i = 0; i < n; ++i) {
+        while (t[lo] < t[i] - half - kTimeTol_s) ++lo;
+        if (hi < i + 1) hi = i + 1;
+        while (hi < n && t[hi] <= t[i] + half + kTimeTol_s) ++hi;
+        double sum = 0, worst = 0;
+        for (std::size_t j = lo; j < hi; ++j) {
+            sum += rate[j];
+            worst = std::max(worst, dev[j]);
+        }
+        still[i] = sum / static_cast<double>(hi - lo) < o.rest_gyro_dps && worst < o.rest_accel_mps2;
+    }
+    std::vector<std::pair<std::size_t, std::size_t>> rests;
+    for (std::size_t i = 0; i < n;) {
+        if (!still[i]) {
+            ++i;
+            continue;
+        }
+        std::size_t j = i;
+        while (j + 1 < n && still[j + 1]) ++j;
+        if (t[j] - t[i] >= o.rest_min_s - kTimeTol_s) rests.emplace_back(i, j);
+        i = j + 1;
+    }
+    return rests;
 }
 
 // Linear interpolation of the truth at time t (cursor j moves forward only).
@@ -111,37 +148,12 @@ std::vector<std::pair<std::size_t, std::size_t>> detect_rest(const ImuSeries& im
     const auto& s = imu.samples;
     const std::size_t n = s.size();
     if (a_n.size() != n) throw std::invalid_argument("detect_rest: one acceleration per IMU sample expected");
-    std::vector<double> rate(n), dev(n);
+    std::vector<double> t(n), rate(n);
     for (std::size_t i = 0; i < n; ++i) {
+        t[i] = s[i].t_s;
         rate[i] = s[i].gyro_dps.norm();
-        dev[i] = a_n[i].norm();
     }
-    std::vector<bool> still(n, false);
-    const double half = 0.5 * o.rest_window_s;
-    std::size_t lo = 0, hi = 0;  // the centred window [lo, hi)
-    for (std::size_t i = 0; i < n; ++i) {
-        while (s[lo].t_s < s[i].t_s - half - kTimeTol_s) ++lo;
-        if (hi < i + 1) hi = i + 1;
-        while (hi < n && s[hi].t_s <= s[i].t_s + half + kTimeTol_s) ++hi;
-        double sum = 0, worst = 0;
-        for (std::size_t j = lo; j < hi; ++j) {
-            sum += rate[j];
-            worst = std::max(worst, dev[j]);
-        }
-        still[i] = sum / static_cast<double>(hi - lo) < o.rest_gyro_dps && worst < o.rest_accel_mps2;
-    }
-    std::vector<std::pair<std::size_t, std::size_t>> rests;
-    for (std::size_t i = 0; i < n;) {
-        if (!still[i]) {
-            ++i;
-            continue;
-        }
-        std::size_t j = i;
-        while (j + 1 < n && still[j + 1]) ++j;
-        if (s[j].t_s - s[i].t_s >= o.rest_min_s - kTimeTol_s) rests.emplace_back(i, j);
-        i = j + 1;
-    }
-    return rests;
+    return rests_of(t, rate, a_n, o);
 }
 
 std::vector<WindowMotion> window_motion(const std::vector<double>& t, const std::vector<Vec3>& a, double window_s,
@@ -168,46 +180,55 @@ std::vector<WindowMotion> window_motion(const std::vector<double>& t, const std:
     return out;
 }
 
-std::vector<MotionSample> motion_parameters(const ImuSeries& imu, const std::vector<AttitudeSample>& att,
-                                            const MotionOptions& o) {
+MotionInput motion_input(const ImuSeries& imu, const std::vector<AttitudeSample>& att, const MotionOptions& o) {
     if (att.empty()) throw std::invalid_argument("motion: no orientation samples");
-    ImuSeries inside;  // the IMU samples the attitude covers
-    inside.samples.reserve(imu.samples.size());  // one allocation, not a doubling's two at once
-    for (const auto& s : imu.samples)
-        if (s.t_s >= att.front().t_s - kTimeTol_s && s.t_s <= att.back().t_s + kTimeTol_s) inside.samples.push_back(s);
-    if (inside.samples.size() < 2)
+    // The IMU samples the attitude covers, counted first: one allocation of each column.
+    const auto inside = [&](const ImuSample& s) {
+        return s.t_s >= att.front().t_s - kTimeTol_s && s.t_s <= att.back().t_s + kTimeTol_s;
+    };
+    std::size_t n = 0;
+    for (const auto& s : imu.samples) n += inside(s) ? 1 : 0;
+    if (n < 2)
         throw std::invalid_argument(fmt::format(
             "motion: the IMU samples ({} of them, t_s {:.3f}..{:.3f}) and the orientation (t_s {:.3f}..{:.3f}) overlap "
             "in fewer than 2 samples",
             imu.samples.size(), imu.samples.empty() ? 0.0 : imu.samples.front().t_s,
             imu.samples.empty() ? 0.0 : imu.samples.back().t_s, att.front().t_s, att.back().t_s));
-    const auto& s = inside.samples;
-    const std::size_t n = s.size();
-    std::vector<double> t(n);
-    for (std::size_t i = 0; i < n; ++i) t[i] = s[i].t_s;
-    check_increasing(t, "motion: imu");
+    MotionInput in;
+    in.t_s.reserve(n);
+    for (const auto& s : imu.samples)
+        if (inside(s)) in.t_s.push_back(s.t_s);
+    check_increasing(in.t_s, "motion: imu");
 
     // a_N = g0·R_nb·f_B + g_N (docs/conventions.md, "Specific force and gravity").
-    std::vector<Vec3> a(n);
+    in.rate_dps.reserve(n);
+    in.accel_n_mps2.reserve(n);
     const Vec3 g_n(0, 0, o.g0_mps2);
-    std::size_t j = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Quaterniond q = attitude_at(att, t[i], j);
-        a[i] = o.g0_mps2 * (q * (o.body_from_sensor * s[i].accel_g)) + g_n;
+    std::size_t j = 0, i = 0;
+    for (const auto& s : imu.samples) {
+        if (!inside(s)) continue;
+        const Eigen::Quaterniond q = attitude_at(att, in.t_s[i++], j);
+        in.accel_n_mps2.push_back(o.g0_mps2 * (q * (o.body_from_sensor * s.accel_g)) + g_n);
+        in.rate_dps.push_back(s.gyro_dps.norm());
     }
+    return in;
+}
 
-    const auto rests = detect_rest(inside, a, o);
+std::vector<MotionSample> motion_from_input(MotionInput&& in, const MotionOptions& o) {
+    const std::size_t n = in.t_s.size();
+    const auto rests = rests_of(in.t_s, in.rate_dps, in.accel_n_mps2, o);
+    in.rate_dps = {};
     std::vector<MotionSample> out(n);
     for (std::size_t i = 0; i < n; ++i) {
-        out[i].t_s = t[i];
-        out[i].accel_n_mps2 = a[i];
+        out[i].t_s = in.t_s[i];
+        out[i].accel_n_mps2 = in.accel_n_mps2[i];
     }
+    in = MotionInput{};  // all of it is in `out` now
     for (const auto& r : rests)
         for (std::size_t i = r.first; i <= r.second; ++i) out[i].rest = true;
 
-    std::vector<Vec3> v(n, Vec3::Zero());
     switch (o.method) {
-        case MotionMethod::integrate: integrate_velocity(t, a, 0, n - 1, v); break;
+        case MotionMethod::integrate: integrate_velocity(out, 0, n - 1); break;
         case MotionMethod::rest: {
             // Anchors where v = 0: the start (a recording starts at rest) and every rest
             // interval. Between two anchors the drift is removed; after the last one the
@@ -215,13 +236,13 @@ std::vector<MotionSample> motion_parameters(const ImuSeries& imu, const std::vec
             std::size_t from = 0;  // last sample known to be at rest
             for (const auto& r : rests) {
                 if (r.first > from) {
-                    integrate_velocity(t, a, from, r.first, v);
-                    remove_linear_drift(t, from, r.first, v);
+                    integrate_velocity(out, from, r.first);
+                    remove_linear_drift(out, from, r.first);
                 }
-                for (std::size_t i = r.first; i <= r.second; ++i) v[i].setZero();
+                for (std::size_t i = r.first; i <= r.second; ++i) out[i].vel_n_mps.setZero();
                 from = r.second;
             }
-            if (from + 1 < n) integrate_velocity(t, a, from, n - 1, v);
+            if (from + 1 < n) integrate_velocity(out, from, n - 1);
             break;
         }
         case MotionMethod::window: {
@@ -232,23 +253,24 @@ std::vector<MotionSample> motion_parameters(const ImuSeries& imu, const std::vec
             if (!(o.window_s > 0) || !(o.hop_s > 0) || o.hop_s > o.window_s)
                 throw std::invalid_argument("motion: expected 0 < hop_s <= window_s");
             const double lead = 0.5 * (o.window_s - o.hop_s);
+            const double t0 = out[0].t_s;
             std::size_t i0 = 0;  // first sample of the current window
             long current = -1;
             Vec3 vw = Vec3::Zero(), pw = Vec3::Zero();
             std::size_t at = 0;  // the sample vw, pw belong to
             for (std::size_t i = 0; i < n; ++i) {
-                const long k = std::max(0L, static_cast<long>(std::floor((t[i] - t[0] - lead) / o.hop_s + 1e-9)));
+                const long k = std::max(0L, static_cast<long>(std::floor((out[i].t_s - t0 - lead) / o.hop_s + 1e-9)));
                 if (k != current) {
                     current = k;
-                    const double start = t[0] + static_cast<double>(k) * o.hop_s;
-                    while (i0 < n && t[i0] < start - kTimeTol_s) ++i0;
+                    const double start = t0 + static_cast<double>(k) * o.hop_s;
+                    while (i0 < n && out[i0].t_s < start - kTimeTol_s) ++i0;
                     vw.setZero();
                     pw.setZero();
                     at = i0;
                 }
                 for (; at < i; ++at) {
-                    const double dt = t[at + 1] - t[at];
-                    const Vec3 v1 = vw + trapezoid(a[at], a[at + 1], dt);
+                    const double dt = out[at + 1].t_s - out[at].t_s;
+                    const Vec3 v1 = vw + trapezoid(out[at].accel_n_mps2, out[at + 1].accel_n_mps2, dt);
                     pw += trapezoid(vw, v1, dt);
                     vw = v1;
                 }
@@ -258,12 +280,13 @@ std::vector<MotionSample> motion_parameters(const ImuSeries& imu, const std::vec
             return out;
         }
     }
-    const std::vector<Vec3> p = positions(t, v);
-    for (std::size_t i = 0; i < n; ++i) {
-        out[i].vel_n_mps = v[i];
-        out[i].pos_n_m = p[i];
-    }
+    positions(out);
     return out;
+}
+
+std::vector<MotionSample> motion_parameters(const ImuSeries& imu, const std::vector<AttitudeSample>& att,
+                                            const MotionOptions& o) {
+    return motion_from_input(motion_input(imu, att, o), o);
 }
 
 void write_motion_csv(const std::string& path, const std::vector<MotionSample>& m) {
@@ -328,22 +351,43 @@ nlohmann::json score_motion(const std::vector<MotionSample>& m, const std::vecto
     std::vector<std::size_t> idx;
     for (std::size_t i = 0; i < m.size(); ++i)
         if (m[i].t_s >= truth.front().t_s - kTimeTol_s && m[i].t_s <= truth.back().t_s + kTimeTol_s) idx.push_back(i);
-    std::vector<TruthMotion> tr(idx.size());
-    {
-        std::size_t j = 0;
-        for (std::size_t k = 0; k < idx.size(); ++k) tr[k] = truth_at(truth, m[idx[k]].t_s, j);
-    }
     nlohmann::json r;
     r["method"] = motion_method_name(o.method);
     r["samples"] = idx.size();
 
-    // Continuous velocity and displacement, |error| as a 3-D vector.
+    // One pass over the scored samples with the truth interpolated at each (not held: 56 bytes
+    // a sample): continuous velocity and displacement, |error| as a 3-D vector; and the cycles,
+    // from the end of one rest to the start of the next (a stride, an arm swing).
     double sv = 0, sp = 0;
     std::size_t n_rest = 0;
-    for (std::size_t k = 0; k < idx.size(); ++k) {
-        sv += (m[idx[k]].vel_n_mps - tr[k].vel_n_mps).squaredNorm();
-        sp += (m[idx[k]].pos_n_m - tr[k].pos_n_m).squaredNorm();
-        if (m[idx[k]].rest) ++n_rest;
+    double sc = 0, len = 0, len_true = 0;
+    std::size_t cycles = 0;
+    std::size_t last_rest_end = idx.size();  // none yet
+    TruthMotion tr_prev, tr_rest_end;       // the truth at sample k - 1 and at last_rest_end
+    {
+        std::size_t j = 0;
+        for (std::size_t k = 0; k < idx.size(); ++k) {
+            const TruthMotion tr = truth_at(truth, m[idx[k]].t_s, j);
+            sv += (m[idx[k]].vel_n_mps - tr.vel_n_mps).squaredNorm();
+            sp += (m[idx[k]].pos_n_m - tr.pos_n_m).squaredNorm();
+            if (m[idx[k]].rest) ++n_rest;
+            const bool rest = m[idx[k]].rest;
+            const bool prev_rest = k > 0 && m[idx[k - 1]].rest;
+            if (!rest && prev_rest) {
+                last_rest_end = k - 1;
+                tr_rest_end = tr_prev;
+            }
+            if (rest && !prev_rest && k > 0 && last_rest_end < idx.size()) {
+                const std::size_t a0 = last_rest_end;
+                const Vec3 de = m[idx[k]].pos_n_m - m[idx[a0]].pos_n_m;
+                const Vec3 dt = tr.pos_n_m - tr_rest_end.pos_n_m;
+                sc += (de - dt).squaredNorm();
+                len += de.head<2>().norm();
+                len_true += dt.head<2>().norm();
+                ++cycles;
+            }
+            tr_prev = tr;
+        }
     }
     r["velocity_rmse_mps"] = rmse_or_null(sv, idx.size());
     r["displacement_rmse_m"] = rmse_or_null(sp, idx.size());
@@ -372,24 +416,6 @@ nlohmann::json score_motion(const std::vector<MotionSample>& m, const std::vecto
     r["window_velocity_rmse_mps"] = rmse_or_null(swv, windows.size());
     r["window_displacement_rmse_m"] = rmse_or_null(swp, windows.size());
 
-    // Cycles: from the end of one rest to the start of the next (a stride, an arm swing).
-    double sc = 0, len = 0, len_true = 0;
-    std::size_t cycles = 0;
-    std::size_t last_rest_end = idx.size();  // none yet
-    for (std::size_t k = 0; k < idx.size(); ++k) {
-        const bool rest = m[idx[k]].rest;
-        const bool prev_rest = k > 0 && m[idx[k - 1]].rest;
-        if (!rest && prev_rest) last_rest_end = k - 1;
-        if (rest && !prev_rest && k > 0 && last_rest_end < idx.size()) {
-            const std::size_t a0 = last_rest_end;
-            const Vec3 de = m[idx[k]].pos_n_m - m[idx[a0]].pos_n_m;
-            const Vec3 dt = tr[k].pos_n_m - tr[a0].pos_n_m;
-            sc += (de - dt).squaredNorm();
-            len += de.head<2>().norm();
-            len_true += dt.head<2>().norm();
-            ++cycles;
-        }
-    }
     r["cycles"] = cycles;
     r["cycle_displacement_rmse_m"] = rmse_or_null(sc, cycles);
     r["cycle_length_mean_m"] = cycles ? nlohmann::json(len / double(cycles)) : nlohmann::json(nullptr);

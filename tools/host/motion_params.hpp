@@ -78,6 +78,20 @@ struct MotionSample {
 std::vector<MotionSample> motion_parameters(const ImuSeries& imu, const std::vector<AttitudeSample>& attitude,
                                             const MotionOptions& options);
 
+// motion_parameters in two steps, so that a caller (the pipeline) can free the attitude between
+// them: motion_input takes what the rest needs of the IMU rows and the attitude (the rows inside
+// the attitude's span: their times, rates and gravity-free accelerations; it throws what
+// motion_parameters throws), motion_from_input the rest (it frees the input as it goes).
+// motion_parameters(imu, att, o) == motion_from_input(motion_input(imu, att, o), o).
+struct MotionInput {
+    std::vector<double> t_s;
+    std::vector<double> rate_dps;              // |ω| of each row (the rest detector's)
+    std::vector<Eigen::Vector3d> accel_n_mps2;  // a_N
+};
+MotionInput motion_input(const ImuSeries& imu, const std::vector<AttitudeSample>& attitude,
+                         const MotionOptions& options);
+std::vector<MotionSample> motion_from_input(MotionInput&& input, const MotionOptions& options);
+
 // The windowed integration on its own (what MotionMethod::window outputs): for every window
 // start, the velocity change and displacement since that start with v = 0 at the start.
 struct WindowMotion {

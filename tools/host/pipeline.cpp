@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 #include <optional>
+#include <exception>
+#include <utility>
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -103,8 +105,11 @@ namespace {
 void append_fused(const ImuSeries& part, const std::string& filter, const FilterParams& p, const Mount& mount,
                   std::vector<OrientationSample>& all) {
     if (part.samples.size() < 2) return;
-    const auto e = fuse(part, filter, p, mount);
-    all.insert(all.end(), e.begin(), e.end());
+    auto e = fuse(part, filter, p, mount);
+    if (all.empty())
+        all = std::move(e);  // the first (often the only) segment: no second copy
+    else
+        all.insert(all.end(), e.begin(), e.end());
 }
 
 // fuse_segments on the segments as they lie one after the other in `rows` (segment i ends
@@ -170,6 +175,66 @@ const std::vector<std::string>& baseline_filters() {
 
 namespace {
 
+// Where each segment of the log (split_segments) ends in `imu`'s rows: the rows of a segment
+// lie one after the other, so the pipeline keeps them in place instead of copying them out.
+std::vector<std::size_t> segment_ends(const ImuSeries& imu, const DecodedLog& log) {
+    std::vector<std::size_t> ends(std::max<std::size_t>(1, log.segments.size()), 0);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < imu.samples.size(); ++i) {
+        const double t = imu.samples[i].t_s;
+        while (k + 1 < log.segments.size() && t >= log.tick_time_s(log.segments[k + 1].first_tick) - kTickPeriod_s) {
+            ends[k + 1] = ends[k];
+            ++k;
+        }
+        ends[k] = i + 1;
+    }
+    for (std::size_t i = k + 1; i < ends.size(); ++i) ends[i] = ends[k];
+    return ends;
+}
+
+// The rows estimate_time_offset looks at of segment [begin, end) (its first analysis_s seconds
+// and the row after them, where its loop stops): a copy of those, not of the segment.
+ImuSeries analysis_head(const ImuSeries& imu, std::size_t begin, std::size_t end, double analysis_s) {
+    ImuSeries h;
+    if (begin >= end) return h;
+    const double t0 = imu.samples[begin].t_s;
+    std::size_t stop = begin;
+    while (stop < end && !(imu.samples[stop].t_s - t0 > analysis_s)) ++stop;
+    if (stop < end) ++stop;
+    h.samples.assign(imu.samples.begin() + static_cast<std::ptrdiff_t>(begin),
+                     imu.samples.begin() + static_cast<std::ptrdiff_t>(stop));
+    return h;
+}
+
+// place_segments on the rows in place: each segment [ends[i-1], ends[i]) shifted by its offset,
+// a later one keeping only the rows later than those kept before it; `ends` becomes where each
+// placed segment ends.
+void place_in_place(ImuSeries& imu, std::vector<std::size_t>& ends, const std::vector<double>& offsets_s) {
+    if (offsets_s.size() != ends.size())
+        throw std::invalid_argument(fmt::format("place_segments: {} segments but {} time offsets", ends.size(),
+                                                offsets_s.size()));
+    double last_t = -std::numeric_limits<double>::infinity();
+    std::size_t w = 0, begin = 0;
+    for (std::size_t i = 0; i < ends.size(); ++i) {
+        const std::size_t first_kept = w;
+        for (std::size_t r = begin; r < ends[i]; ++r) {
+            ImuSample y = imu.samples[r];
+            y.t_s += offsets_s[i];
+            if (i == 0 || y.t_s > last_t) imu.samples[w++] = y;
+        }
+        if (w > first_kept) last_t = imu.samples[w - 1].t_s;
+        begin = ends[i];
+        ends[i] = w;
+    }
+    imu.samples.resize(w);
+}
+
+// The error a step raised, kept to be raised where the steps' order put it: the pipeline runs
+// some steps early to free memory sooner, and must fail (and leave files) as it did.
+void rethrow_if(std::exception_ptr& e) {
+    if (e) std::rethrow_exception(std::exchange(e, nullptr));
+}
+
 // run_pipeline with the truth either from `truth_rows` (emu run: in memory, possibly only its
 // first rows; the end of the truth any step asked about goes into `asked_to_s`) or, null, from
 // DIR/truth.csv.
@@ -177,8 +242,7 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
               double& asked_to_s) {
     Json pc = Json::object();
     std::string used;
-    const DecodedLog log =
-        decode_run_source(dir, o.source, used, mem ? mem->uart : nullptr, mem ? mem->flash : nullptr);
+    DecodedLog log = decode_run_source(dir, o.source, used, mem ? mem->uart : nullptr, mem ? mem->flash : nullptr);
     pc["source"] = used;
     pc["ticks"] = log.tick_count();
     pc["clean"] = log.clean();
@@ -208,6 +272,11 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
     pc["samples_clipped"] = {{"accel", rows_clipped(imu, SensorKind::accel)}, {"gyro", rows_clipped(imu, SensorKind::gyro)}};
     pc["calibration"] = have_cal ? o.calibration_path : "";
     write_ticks_csv((fs::path(dir) / "ticks.csv").string(), log);
+    // What the rest asks of the decoded samples, before they go (the rows hold them now).
+    const bool any_tick = !log.gyro.ticks.empty() || !log.accel.ticks.empty();
+    const std::size_t accel_samples = log.accel.sample_count(), gyro_samples = log.gyro.sample_count();
+    log.accel.ticks = {};
+    log.gyro.ticks = {};
 
     Json out = Json::object();
     if (imu.samples.size() < 2) {
@@ -221,20 +290,24 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
     const std::string truth_csv = (fs::path(dir) / "truth.csv").string();
     // Until 2026-12-23 this subtracted one tick period less: every still run (night_sleep) was
     // scored 0.1 s late, which cost it 0.1 s × the rate of each turn in the bed.
-    const bool any_tick = !log.gyro.ticks.empty() || !log.accel.ticks.empty();
     const double fallback = any_tick ? offset_from_interrupt(o.fallback_offset_s, log, log.first_tick) : o.fallback_offset_s;
-    std::vector<ImuSeries> parts = split_segments(imu, log);
+    // The segments (split_segments) as ranges of imu's rows: segment i is [ends[i-1], ends[i]).
+    std::vector<std::size_t> ends = segment_ends(imu, log);
+    const auto seg_begin = [&ends](std::size_t i) { return i == 0 ? std::size_t{0} : ends[i - 1]; };
+    const auto seg_empty = [&](std::size_t i) { return seg_begin(i) == ends[i]; };
+    const auto seg_front_t = [&](std::size_t i) { return imu.samples[seg_begin(i)].t_s; };
+    const auto seg_back_t = [&](std::size_t i) { return imu.samples[ends[i] - 1].t_s; };
     // The truth, read once: the clock alignment, the orientation score and the motion score all
     // use it. In memory (emu run), only up to well past the decoded data's end: its times plus
     // the largest shift the alignment may give them (each restart's search adds at most
     // kMaxRestartGap_s), with a margin; `asked_to_s` then records how far each step looked.
-    const TruthTable* truth = nullptr;
+    TruthTable* truth = nullptr;
     TruthTable read;   // from the file: the attitude and motion columns converted where used, as always
     CsvTable table;
     if (truth_rows) {
         double shift = std::abs(fallback) + 1.0;
         for (const double t : o.restart_first_tick_s) shift = std::max(shift, std::abs(t) + 1.0);
-        shift += kMaxRestartGap_s * static_cast<double>(parts.size());
+        shift += kMaxRestartGap_s * static_cast<double>(ends.size());
         truth = &(*truth_rows)(imu.samples.back().t_s + shift + 60.0);
     } else if (fs::exists(truth_csv)) {
         table = read_csv(truth_csv);
@@ -251,8 +324,8 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
     const RateTruth& rt = have_truth ? truth->rate : empty_rate;
     TimeOffset off{fallback, std::nan(""), false};
     if (have_truth) {
-        if (!parts.front().samples.empty()) asked(parts.front().samples.back().t_s + fallback + 0.5);
-        off = estimate_time_offset(parts.front(), rt, fallback);
+        if (!seg_empty(0)) asked(seg_back_t(0) + fallback + 0.5);
+        off = estimate_time_offset(analysis_head(imu, 0, ends[0], 120.0), rt, fallback);
     }
     pc["time_offset_s"] = off.offset_s;
     pc["time_offset_from"] = off.from_correlation ? "gyro correlation" : "first Timer1 interrupt";
@@ -272,9 +345,9 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
             // The first Timer1 interrupt of the restart that began this segment, when the
             // emulator says: the first later than the previous segment's end on the truth's clock.
             std::optional<double> restart;
-            if (!parts[i - 1].samples.empty())
+            if (!seg_empty(i - 1))
                 for (const double t : o.restart_first_tick_s)
-                    if (t > parts[i - 1].samples.back().t_s + prev) {
+                    if (t > seg_back_t(i - 1) + prev) {
                         restart = t;
                         break;
                     }
@@ -282,19 +355,21 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
                 // As the first segment's fallback (PipelineOptions::fallback_offset_s).
                 const double guess = offset_from_interrupt(*restart, log, sg.first_tick);
                 so = TimeOffset{guess, std::nan(""), false};
-                if (have_truth && !parts[i].samples.empty() && !rt.t_s.empty()) {
+                if (have_truth && !seg_empty(i) && !rt.t_s.empty()) {
                     // Within 0.15 s of it (the ISR's phase, the sensors' start): no stride to confuse.
-                    asked(parts[i].samples.back().t_s + guess + 0.15);
-                    const TimeOffset c = estimate_time_offset(parts[i], rt, guess, 0.15, kSegmentAnalysis_s);
+                    asked(seg_back_t(i) + guess + 0.15);
+                    const TimeOffset c = estimate_time_offset(analysis_head(imu, seg_begin(i), ends[i], kSegmentAnalysis_s),
+                                                              rt, guess, 0.15, kSegmentAnalysis_s);
                     if (c.from_correlation) so = c;
                 }
-            } else if (have_truth && !parts[i].samples.empty() && !rt.t_s.empty()) {
+            } else if (have_truth && !seg_empty(i) && !rt.t_s.empty()) {
                 // The gap is at least 0 and at most what is left of the truth after the segment's start.
-                asked(parts[i].samples.front().t_s + prev + kMaxRestartGap_s);
-                asked(parts[i].samples.back().t_s + prev + kMaxRestartGap_s + 0.5);
-                const double g = std::min(kMaxRestartGap_s, rt.t_s.back() - (parts[i].samples.front().t_s + prev));
+                asked(seg_front_t(i) + prev + kMaxRestartGap_s);
+                asked(seg_back_t(i) + prev + kMaxRestartGap_s + 0.5);
+                const double g = std::min(kMaxRestartGap_s, rt.t_s.back() - (seg_front_t(i) + prev));
                 if (g > 0) {
-                    so = estimate_time_offset(parts[i], rt, prev + 0.5 * (g - 0.5), 0.5 * (g + 0.5), kSegmentAnalysis_s);
+                    so = estimate_time_offset(analysis_head(imu, seg_begin(i), ends[i], kSegmentAnalysis_s), rt,
+                                              prev + 0.5 * (g - 0.5), 0.5 * (g + 0.5), kSegmentAnalysis_s);
                     if (!so.from_correlation) so = TimeOffset{prev, std::nan(""), false};
                 }
             }
@@ -303,7 +378,7 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
         }
         segs.push_back({{"first_tick", sg.first_tick},
                         {"last_tick", sg.last_tick},
-                        {"rows", parts[i].samples.size()},
+                        {"rows", ends[i] - seg_begin(i)},
                         {"time_offset_s", so.offset_s},
                         {"time_offset_from", so.from_correlation ? "gyro correlation"
                                              : i == 0            ? "first Timer1 interrupt"
@@ -312,39 +387,50 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
                         {"time_offset_corr", number_or_null(so.corr)}});
     }
     pc["segments"] = segs;
-    // Each segment on the truth's clock, for fusing apart; imu.csv is all of them in one.
-    std::vector<std::size_t> ends;  // where each placed segment ends in imu
-    {
-        std::vector<ImuSeries> shifted = place_segments(parts, offsets);
-        parts.clear();
-        parts.shrink_to_fit();
-        imu.samples.clear();
-        if (shifted.size() == 1) {
-            imu.samples = std::move(shifted.front().samples);
-            ends.push_back(imu.samples.size());
-        } else {
-            for (const auto& part : shifted) {
-                imu.samples.insert(imu.samples.end(), part.samples.begin(), part.samples.end());
-                ends.push_back(imu.samples.size());
-            }
-        }
-    }
+    if (have_truth) truth->release_rate();  // the alignment was its only user
+    // Each segment on the truth's clock, in place, for fusing apart; imu.csv is all of them in one.
+    place_in_place(imu, ends, offsets);
     // The scores below look at the truth where the estimates are: within the rows' times.
     if (!imu.samples.empty()) asked(imu.samples.back().t_s);
     write_imu_csv((fs::path(dir) / "imu.csv").string(), imu);
     // A sensor without a sample (its imu.csv columns are nan): nothing to fuse.
-    if (log.accel.sample_count() == 0 || log.gyro.sample_count() == 0) {
-        pc["note"] = fmt::format("no {} samples decoded: nothing to fuse",
-                                 log.accel.sample_count() == 0 ? "accelerometer" : "gyro");
+    if (accel_samples == 0 || gyro_samples == 0) {
+        pc["note"] = fmt::format("no {} samples decoded: nothing to fuse", accel_samples == 0 ? "accelerometer" : "gyro");
         out["pc"] = pc;
         return out;
     }
 
+    // The steps below run in the order that holds the fewest estimates at once (the main
+    // filter's is scored and turned into the motion's input before the baselines are fused);
+    // an error a step raises early is raised where the files and the summary expect it:
+    // orientation.csv, orientation_gyro.csv, the main score, the baselines, the motion.
+    //
     // Each segment is fused on its own: across a restart nothing is known of the motion, so a
     // filter starts again from the accelerometer's tilt rather than integrate over the hole.
-    const auto est = fuse_placed(imu, ends, o.filter, o.params, o.mount);
+    auto est = fuse_placed(imu, ends, o.filter, o.params, o.mount);
     const bool p_trace = find_filter(o.filter).has_p_trace;
     write_orientation_csv((fs::path(dir) / "orientation.csv").string(), est, p_trace);
+    std::exception_ptr score_error, motion_error;
+    Json sc;
+    if (have_truth) {
+        try {
+            if (!truth_rows) read.attitude = truth_series(table);
+            sc = score_json(score_orientation(est, truth->attitude, o.score_from_s));
+        } catch (...) {
+            score_error = std::current_exception();
+        }
+    }
+    MotionOptions mo;
+    mo.body_from_sensor = o.mount.body_from_sensor();
+    MotionInput motion_in;
+    if (o.motion) {
+        try {
+            motion_in = motion_input(imu, est, mo);
+        } catch (...) {
+            motion_error = std::current_exception();
+        }
+    }
+    est = {};  // orientation.csv, its score and the motion's input have it all
     // The baselines, at their defaults, on the same segments, one at a time: the gyro alone is
     // also a file (for the plots), written before any score (a score that throws, no overlap
     // with the truth, leaves the files written as before); every one is scored as the main
@@ -353,19 +439,22 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
     // The gyro's estimate first, then each later baseline's in turn.
     std::vector<OrientationSample> baseline_est = fuse_placed(imu, ends, names.front(), FilterParams{}, o.mount);
     write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), baseline_est, false);  // "gyro"
+    rethrow_if(score_error);
     pc["filter"] = o.filter;
     out["pc"] = pc;
-    Json sc, bj = Json::object();
+    Json bj = Json::object();
     if (have_truth) {
-        if (!truth_rows) read.attitude = truth_series(table);
-        sc = score_json(score_orientation(est, truth->attitude, o.score_from_s));
         for (std::size_t i = 0; i < names.size(); ++i) {
-            if (i > 0) baseline_est = fuse_placed(imu, ends, names[i], FilterParams{}, o.mount);  // the next one
+            if (i > 0) {
+                baseline_est = {};  // before the next one is made
+                baseline_est = fuse_placed(imu, ends, names[i], FilterParams{}, o.mount);
+            }
             const Json b = score_json(score_orientation(baseline_est, truth->attitude, o.score_from_s));
             bj[names[i]] = {{"inclination_rmse_deg", b["orientation"]["inclination_rmse_deg"]},
                             {"roll_rmse_deg", b["orientation"]["roll"]["rmse_deg"]},
                             {"pitch_rmse_deg", b["orientation"]["pitch"]["rmse_deg"]}};
         }
+        truth->release_attitude();
     }
     baseline_est = {};
     if (have_truth) {
@@ -377,9 +466,9 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
     }
 
     if (o.motion) {
-        MotionOptions mo;
-        mo.body_from_sensor = o.mount.body_from_sensor();
-        const auto motion = motion_parameters(imu, est, mo);
+        rethrow_if(motion_error);
+        imu = ImuSeries{};  // the motion's input holds what it needs
+        const auto motion = motion_from_input(std::move(motion_in), mo);
         write_motion_csv((fs::path(dir) / "motion.csv").string(), motion);
         if (have_truth) {
             if (!truth_rows) read.motion = truth_motion(table);

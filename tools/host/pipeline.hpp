@@ -79,7 +79,9 @@ struct TruthTable;
 // truth.csv's rows from memory (emu run, which writes the file as it keeps them): called with
 // the time up to which the pipeline needs them (at least), it writes DIR/truth.csv if that is
 // not done yet and returns the rows it kept (host::TruthTable); called again, the same table.
-using TruthRows = std::function<const TruthTable&(double keep_to_s)>;
+// The pipeline frees the table's columns as it is done with them (TruthTable::release_rate,
+// release_attitude).
+using TruthRows = std::function<TruthTable&(double keep_to_s)>;
 
 // What emu run hands the pipeline in memory instead of files it has just written in DIR (no
 // reading back, no text parsed): the files' bytes, and truth.csv's rows.

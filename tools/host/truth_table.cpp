@@ -1,12 +1,6 @@
 #include "tools/host/truth_table.hpp"
 
-#include <limits>
-
 namespace emu::host {
-
-double TruthTable::kept_to_s() const {
-    return rate.t_s.empty() ? -std::numeric_limits<double>::infinity() : rate.t_s.back();
-}
 
 void TruthTable::reserve(std::size_t n) {
     rate.t_s.reserve(n);
@@ -29,6 +23,7 @@ void TruthTable::add(const TruthRow& r) {
     m.pos_n_m = r.pos_n_m;
     motion.push_back(m);
     ++rows_kept;
+    last_t_s_ = r.t_s;
 }
 
 }  // namespace emu::host

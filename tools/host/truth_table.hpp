@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -40,13 +41,21 @@ struct TruthTable {
     std::vector<TruthMotion> motion;
 
     bool complete() const { return rows_kept == rows_in_file; }
-    // The time of the last row kept (-inf: none).
-    double kept_to_s() const;
+    // The time of the last row kept (-inf: none); it stays when the pipeline frees the columns
+    // it is done with (release_rate, release_attitude).
+    double kept_to_s() const { return last_t_s_; }
+    // The pipeline is done with the rate (after the clock alignment) or the attitude (after the
+    // orientation scores): their memory goes back before the next big allocation.
+    void release_rate() { rate = RateTruth{}; }
+    void release_attitude() { attitude = TruthSeries{}; }
     // Room for n rows (one allocation each, not a doubling's two at once).
     void reserve(std::size_t n);
     // Appends a row as the three readers would (truth_series throws CsvError on a non-unit
     // quaternion or a time that does not increase, naming path).
     void add(const TruthRow& row);
+
+private:
+    double last_t_s_ = -std::numeric_limits<double>::infinity();
 };
 
 }  // namespace emu::host

@@ -86,46 +86,61 @@ double inclination_error_deg(const Eigen::Quaterniond& q_est, const Eigen::Quate
     return quat::angle_between(quat::down_in_body(q_est), quat::down_in_body(q_true)) * quat::kDegPerRad;
 }
 
-OrientationScore score_orientation(const std::vector<OrientationSample>& est, const TruthSeries& truth, double from_s) {
-    std::vector<double> er, tr, ep, tp;
-    double si = 0, mi = 0;
-    std::size_t j = 0;  // truth row at or before the estimate's time
-    for (const auto& e : est) {
-        if (e.t_s < from_s || truth.t_s.empty()) continue;
-        if (e.t_s < truth.t_s.front() || e.t_s > truth.t_s.back()) continue;
-        while (j + 1 < truth.t_s.size() && truth.t_s[j + 1] <= e.t_s) ++j;
-        Eigen::Quaterniond qt;
-        if (truth.t_s[j] == e.t_s) {
-            if (!truth.valid[j]) continue;
-            qt = truth.q_nb[j];
-        } else {
-            if (j + 1 >= truth.t_s.size() || !truth.valid[j] || !truth.valid[j + 1]) continue;
-            const double s = (e.t_s - truth.t_s[j]) / (truth.t_s[j + 1] - truth.t_s[j]);
-            qt = quat::nlerp(truth.q_nb[j], truth.q_nb[j + 1], s);
-        }
-        const Eigen::Vector3d ee = quat::to_euler(e.q_nb) * quat::kDegPerRad;
-        const Eigen::Vector3d et = quat::to_euler(qt) * quat::kDegPerRad;
-        er.push_back(ee.x());
-        tr.push_back(et.x());
-        ep.push_back(ee.y());
-        tp.push_back(et.y());
-        const double inc = inclination_error_deg(e.q_nb, qt);
-        si += inc * inc;
-        mi = std::max(mi, inc);
+OrientationScorer::OrientationScorer(const TruthSeries& truth, double from_s, std::size_t expected)
+    : truth_(truth), from_s_(from_s) {
+    // At most one of each per estimate: one allocation each, not a doubling's two at once.
+    for (auto* v : {&er_, &tr_, &ep_, &tp_}) v->reserve(expected);
+}
+
+void OrientationScorer::add(const OrientationSample& e) {
+    if (added_++ == 0) first_t_s_ = e.t_s;
+    last_t_s_ = e.t_s;
+    const TruthSeries& truth = truth_;
+    if (e.t_s < from_s_ || truth.t_s.empty()) return;
+    if (e.t_s < truth.t_s.front() || e.t_s > truth.t_s.back()) return;
+    std::size_t& j = j_;
+    while (j + 1 < truth.t_s.size() && truth.t_s[j + 1] <= e.t_s) ++j;
+    Eigen::Quaterniond qt;
+    if (truth.t_s[j] == e.t_s) {
+        if (!truth.valid[j]) return;
+        qt = truth.q_nb[j];
+    } else {
+        if (j + 1 >= truth.t_s.size() || !truth.valid[j] || !truth.valid[j + 1]) return;
+        const double s = (e.t_s - truth.t_s[j]) / (truth.t_s[j + 1] - truth.t_s[j]);
+        qt = quat::nlerp(truth.q_nb[j], truth.q_nb[j + 1], s);
     }
-    if (er.empty())
+    const Eigen::Vector3d ee = quat::to_euler(e.q_nb) * quat::kDegPerRad;
+    const Eigen::Vector3d et = quat::to_euler(qt) * quat::kDegPerRad;
+    er_.push_back(ee.x());
+    tr_.push_back(et.x());
+    ep_.push_back(ee.y());
+    tp_.push_back(et.y());
+    const double inc = inclination_error_deg(e.q_nb, qt);
+    si_ += inc * inc;
+    mi_ = std::max(mi_, inc);
+}
+
+OrientationScore OrientationScorer::finish() const {
+    const TruthSeries& truth = truth_;
+    if (er_.empty())
         throw std::invalid_argument(fmt::format(
             "score: no estimate overlaps the truth (estimates {:.3f}..{:.3f} s, truth {:.3f}..{:.3f} s, from {:.3f} s)",
-            est.empty() ? kNaN : est.front().t_s, est.empty() ? kNaN : est.back().t_s,
+            added_ == 0 ? kNaN : first_t_s_, added_ == 0 ? kNaN : last_t_s_,
             truth.t_s.empty() ? kNaN : truth.t_s.front(), truth.t_s.empty() ? kNaN : truth.t_s.back(),
-            from_s < -1e299 ? 0.0 : from_s));
+            from_s_ < -1e299 ? 0.0 : from_s_));
     OrientationScore s;
-    s.samples = er.size();
-    s.roll = angle_stats(er, tr);
-    s.pitch = angle_stats(ep, tp);
-    s.inclination_rmse_deg = std::sqrt(si / er.size());
-    s.inclination_max_deg = mi;
+    s.samples = er_.size();
+    s.roll = angle_stats(er_, tr_);
+    s.pitch = angle_stats(ep_, tp_);
+    s.inclination_rmse_deg = std::sqrt(si_ / er_.size());
+    s.inclination_max_deg = mi_;
     return s;
+}
+
+OrientationScore score_orientation(const std::vector<OrientationSample>& est, const TruthSeries& truth, double from_s) {
+    OrientationScorer scorer(truth, from_s, est.size());
+    for (const auto& e : est) scorer.add(e);
+    return scorer.finish();
 }
 
 nlohmann::ordered_json score_json(const OrientationScore& s) {

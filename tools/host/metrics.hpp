@@ -64,6 +64,27 @@ double inclination_error_deg(const Eigen::Quaterniond& q_est, const Eigen::Quate
 OrientationScore score_orientation(const std::vector<OrientationSample>& est, const TruthSeries& truth,
                                    double from_s = -1e300);
 
+// score_orientation one estimate at a time (the estimates need not be held: the baselines of
+// emu run are scored as they come out of the filter). score_orientation(est, truth, from_s) is
+// this with every estimate added in order, then finish(). `expected` (if known) is how many
+// estimates will come: room is made once. `truth` must outlive the scorer.
+class OrientationScorer {
+public:
+    OrientationScorer(const TruthSeries& truth, double from_s = -1e300, std::size_t expected = 0);
+    void add(const OrientationSample& e);
+    // Throws std::invalid_argument if no estimate overlaps the truth.
+    OrientationScore finish() const;
+
+private:
+    const TruthSeries& truth_;
+    double from_s_;
+    std::vector<double> er_, tr_, ep_, tp_;  // roll and pitch, estimated and true, of each scored one
+    double si_ = 0, mi_ = 0;                 // inclination: sum of squares, largest
+    std::size_t j_ = 0;                      // truth row at or before the last estimate's time
+    std::size_t added_ = 0;
+    double first_t_s_ = 0, last_t_s_ = 0;   // of the estimates added (for the message)
+};
+
 // {"samples": n, "orientation": {"roll": {corr, rel_rms_pct, rmse_deg, max_err_deg}, "pitch": {...},
 //  "inclination_rmse_deg", "inclination_max_deg"}}; NaN is written as null.
 nlohmann::ordered_json score_json(const OrientationScore& s);

@@ -217,7 +217,7 @@ MotionInput motion_input(const ImuSeries& imu, const std::vector<AttitudeSample>
 std::vector<MotionSample> motion_from_input(MotionInput&& in, const MotionOptions& o) {
     const std::size_t n = in.t_s.size();
     const auto rests = rests_of(in.t_s, in.rate_dps, in.accel_n_mps2, o);
-    in.rate_dps = {};
+    std::vector<double>().swap(in.rate_dps);  // `= {}` would keep the memory
     std::vector<MotionSample> out(n);
     for (std::size_t i = 0; i < n; ++i) {
         out[i].t_s = in.t_s[i];

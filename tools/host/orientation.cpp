@@ -13,31 +13,42 @@
 
 namespace emu::host {
 
-void write_orientation_csv(const std::string& path, const std::vector<OrientationSample>& samples, bool with_p_trace) {
-    CsvOut f(path);
-    f.text(with_p_trace ? "t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg,p_trace\n"
-                        : "t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg\n");
-    for (const auto& s : samples) {
-        const Eigen::Quaterniond q = s.q_nb.normalized();
-        const Eigen::Vector3d e = quat::to_euler(q) * quat::kDegPerRad;
-        // "%.6f,%.9f,%.9f,%.9f,%.9f,%.6f,%.6f,%.6f[,%.9f]"; "+ 0.0" turns a -0.0 into 0.0 so
-        // equal attitudes print equal text.
-        f.fixed(s.t_s, 6);
-        for (const double v : {q.w(), q.x(), q.y(), q.z()}) {
-            f.put(',');
-            f.fixed(v + 0.0, 9);
-        }
-        for (int i = 0; i < 3; ++i) {
-            f.put(',');
-            f.fixed(e[i] + 0.0, 6);
-        }
-        if (with_p_trace) {
-            f.put(',');
-            f.fixed(s.p_trace, 9);
-        }
-        f.put('\n');
+OrientationCsvWriter::OrientationCsvWriter(const std::string& path, bool with_p_trace)
+    : f_(std::make_unique<CsvOut>(path)), with_p_trace_(with_p_trace) {
+    f_->text(with_p_trace ? "t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg,p_trace\n"
+                          : "t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg\n");
+}
+
+OrientationCsvWriter::~OrientationCsvWriter() = default;
+
+void OrientationCsvWriter::add(const OrientationSample& s) {
+    CsvOut& f = *f_;
+    const Eigen::Quaterniond q = s.q_nb.normalized();
+    const Eigen::Vector3d e = quat::to_euler(q) * quat::kDegPerRad;
+    // "%.6f,%.9f,%.9f,%.9f,%.9f,%.6f,%.6f,%.6f[,%.9f]"; "+ 0.0" turns a -0.0 into 0.0 so
+    // equal attitudes print equal text.
+    f.fixed(s.t_s, 6);
+    for (const double v : {q.w(), q.x(), q.y(), q.z()}) {
+        f.put(',');
+        f.fixed(v + 0.0, 9);
     }
-    f.close();
+    for (int i = 0; i < 3; ++i) {
+        f.put(',');
+        f.fixed(e[i] + 0.0, 6);
+    }
+    if (with_p_trace_) {
+        f.put(',');
+        f.fixed(s.p_trace, 9);
+    }
+    f.put('\n');
+}
+
+void OrientationCsvWriter::close() { f_->close(); }
+
+void write_orientation_csv(const std::string& path, const std::vector<OrientationSample>& samples, bool with_p_trace) {
+    OrientationCsvWriter w(path, with_p_trace);
+    for (const auto& s : samples) w.add(s);
+    w.close();
 }
 
 std::vector<OrientationSample> read_orientation_csv(const std::string& path) {

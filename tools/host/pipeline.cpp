@@ -134,6 +134,25 @@ std::vector<OrientationSample> fuse_placed(const ImuSeries& rows, const std::vec
     return all;
 }
 
+// fuse_placed one estimate at a time (fuse_each): the estimates are not held.
+void fuse_placed_each(const ImuSeries& rows, const std::vector<std::size_t>& ends, const std::string& filter,
+                      const FilterParams& params, const Mount& mount,
+                      const std::function<void(const OrientationSample&)>& each) {
+    const FilterParams p = without_gyro_delay(filter, params);
+    if (ends.size() == 1) {
+        if (rows.samples.size() >= 2) fuse_each(rows, filter, p, mount, each);
+        return;
+    }
+    std::size_t begin = 0;
+    for (const std::size_t end : ends) {
+        ImuSeries part;
+        part.samples.assign(rows.samples.begin() + static_cast<std::ptrdiff_t>(begin),
+                            rows.samples.begin() + static_cast<std::ptrdiff_t>(end));
+        if (part.samples.size() >= 2) fuse_each(part, filter, p, mount, each);
+        begin = end;
+    }
+}
+
 }  // namespace
 
 std::vector<OrientationSample> fuse_segments(const std::vector<ImuSeries>& segments, const std::string& filter,
@@ -229,6 +248,12 @@ void place_in_place(ImuSeries& imu, std::vector<std::size_t>& ends, const std::v
     imu.samples.resize(w);
 }
 
+// Frees a vector's memory (`v = {}` and clear() keep it).
+template <typename T>
+void release(std::vector<T>& v) {
+    std::vector<T>().swap(v);
+}
+
 // The error a step raised, kept to be raised where the steps' order put it: the pipeline runs
 // some steps early to free memory sooner, and must fail (and leave files) as it did.
 void rethrow_if(std::exception_ptr& e) {
@@ -275,8 +300,8 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
     // What the rest asks of the decoded samples, before they go (the rows hold them now).
     const bool any_tick = !log.gyro.ticks.empty() || !log.accel.ticks.empty();
     const std::size_t accel_samples = log.accel.sample_count(), gyro_samples = log.gyro.sample_count();
-    log.accel.ticks = {};
-    log.gyro.ticks = {};
+    release(log.accel.ticks);
+    release(log.gyro.ticks);
 
     Json out = Json::object();
     if (imu.samples.size() < 2) {
@@ -400,64 +425,79 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
         return out;
     }
 
-    // The steps below run in the order that holds the fewest estimates at once (the main
-    // filter's is scored and turned into the motion's input before the baselines are fused);
-    // an error a step raises early is raised where the files and the summary expect it:
-    // orientation.csv, orientation_gyro.csv, the main score, the baselines, the motion.
-    //
+    // The steps below run in the order that holds the fewest rows at once: the baselines are
+    // fused, written and scored as they come out of their filters (never held), then the main
+    // filter's estimate, which the motion needs; the errors are raised where the files and the
+    // summary expect them, in the order orientation.csv, orientation_gyro.csv, the main score,
+    // the baselines' scores, the motion. Every filter checks the same rows the same way before
+    // it starts (fuse), so a baseline fails on its rows only where the main filter would have
+    // failed first; the main filter's own name and parameters are checked here first.
+    resolve_params(find_filter(o.filter), without_gyro_delay(o.filter, o.params));
+    const auto& names = baseline_filters();
+    const bool p_trace = find_filter(o.filter).has_p_trace;
+    // truth.csv's attitude (from the file), or the error reading it raised.
+    std::exception_ptr truth_error;
+    if (have_truth && !truth_rows) {
+        try {
+            read.attitude = truth_series(table);
+        } catch (...) {
+            truth_error = std::current_exception();
+        }
+    }
+    const bool score = have_truth && !truth_error;
+    // Each baseline's score (or the error its score raised), in the order of `names`.
+    std::vector<OrientationScore> baseline_scores(names.size());
+    std::vector<std::exception_ptr> baseline_errors(names.size());
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        // The gyro alone (names.front()) is also a file (for the plots); the others are only
+        // scored, and only when there is a truth to score them against.
+        const bool file = i == 0;
+        if (!file && !score) break;
+        // Written under a temporary name and renamed when complete: a filter that fails leaves
+        // no orientation_gyro.csv, as when the main filter, fused first, failed on the same rows.
+        const std::string gyro_csv = (fs::path(dir) / "orientation_gyro.csv").string(), part = gyro_csv + ".part";
+        std::optional<OrientationCsvWriter> w;
+        if (file) w.emplace(part, false);
+        std::optional<OrientationScorer> scorer;
+        if (score) scorer.emplace(truth->attitude, o.score_from_s, imu.samples.size());
+        try {
+            fuse_placed_each(imu, ends, names[i], FilterParams{}, o.mount, [&](const OrientationSample& e) {
+                if (w) w->add(e);
+                if (scorer) scorer->add(e);
+            });
+            if (w) w->close();
+        } catch (...) {
+            w.reset();
+            if (file) fs::remove(part);
+            throw;
+        }
+        if (file) fs::rename(part, gyro_csv);
+        if (scorer) {
+            try {
+                baseline_scores[i] = scorer->finish();
+            } catch (...) {
+                baseline_errors[i] = std::current_exception();
+            }
+        }
+    }
     // Each segment is fused on its own: across a restart nothing is known of the motion, so a
     // filter starts again from the accelerometer's tilt rather than integrate over the hole.
     auto est = fuse_placed(imu, ends, o.filter, o.params, o.mount);
-    const bool p_trace = find_filter(o.filter).has_p_trace;
     write_orientation_csv((fs::path(dir) / "orientation.csv").string(), est, p_trace);
-    std::exception_ptr score_error, motion_error;
-    Json sc;
-    if (have_truth) {
-        try {
-            if (!truth_rows) read.attitude = truth_series(table);
-            sc = score_json(score_orientation(est, truth->attitude, o.score_from_s));
-        } catch (...) {
-            score_error = std::current_exception();
-        }
-    }
-    MotionOptions mo;
-    mo.body_from_sensor = o.mount.body_from_sensor();
-    MotionInput motion_in;
-    if (o.motion) {
-        try {
-            motion_in = motion_input(imu, est, mo);
-        } catch (...) {
-            motion_error = std::current_exception();
-        }
-    }
-    est = {};  // orientation.csv, its score and the motion's input have it all
-    // The baselines, at their defaults, on the same segments, one at a time: the gyro alone is
-    // also a file (for the plots), written before any score (a score that throws, no overlap
-    // with the truth, leaves the files written as before); every one is scored as the main
-    // filter is.
-    const auto& names = baseline_filters();
-    // The gyro's estimate first, then each later baseline's in turn.
-    std::vector<OrientationSample> baseline_est = fuse_placed(imu, ends, names.front(), FilterParams{}, o.mount);
-    write_orientation_csv((fs::path(dir) / "orientation_gyro.csv").string(), baseline_est, false);  // "gyro"
-    rethrow_if(score_error);
     pc["filter"] = o.filter;
     out["pc"] = pc;
-    Json bj = Json::object();
+    Json sc, bj = Json::object();
     if (have_truth) {
+        rethrow_if(truth_error);
+        sc = score_json(score_orientation(est, truth->attitude, o.score_from_s));
         for (std::size_t i = 0; i < names.size(); ++i) {
-            if (i > 0) {
-                baseline_est = {};  // before the next one is made
-                baseline_est = fuse_placed(imu, ends, names[i], FilterParams{}, o.mount);
-            }
-            const Json b = score_json(score_orientation(baseline_est, truth->attitude, o.score_from_s));
+            rethrow_if(baseline_errors[i]);
+            const Json b = score_json(baseline_scores[i]);
             bj[names[i]] = {{"inclination_rmse_deg", b["orientation"]["inclination_rmse_deg"]},
                             {"roll_rmse_deg", b["orientation"]["roll"]["rmse_deg"]},
                             {"pitch_rmse_deg", b["orientation"]["pitch"]["rmse_deg"]}};
         }
         truth->release_attitude();
-    }
-    baseline_est = {};
-    if (have_truth) {
         Json orientation = sc["orientation"];
         orientation["filter"] = o.filter;
         orientation["samples"] = sc["samples"];
@@ -466,8 +506,11 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
     }
 
     if (o.motion) {
-        rethrow_if(motion_error);
-        imu = ImuSeries{};  // the motion's input holds what it needs
+        MotionOptions mo;
+        mo.body_from_sensor = o.mount.body_from_sensor();
+        MotionInput motion_in = motion_input(imu, est, mo);
+        release(est);  // the motion's input has what it needs of the rows and the attitude
+        imu = ImuSeries{};
         const auto motion = motion_from_input(std::move(motion_in), mo);
         write_motion_csv((fs::path(dir) / "motion.csv").string(), motion);
         if (have_truth) {

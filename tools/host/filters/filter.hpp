@@ -106,5 +106,10 @@ FilterParams without_gyro_delay(const std::string& filter, FilterParams given);
 // or a non-finite value (naming the sample index and time).
 std::vector<OrientationSample> fuse(const ImuSeries& series, const std::string& filter, const FilterParams& params,
                                     const Mount& mount, double rate_hz = 0);
+// fuse, one estimate at a time: `each` gets the estimates fuse would return, in order, without
+// their being held (a smoother, FilterInfo::make_backward, needs them all first: it holds them
+// as fuse does). Throws what fuse throws, possibly after some estimates went out.
+void fuse_each(const ImuSeries& series, const std::string& filter, const FilterParams& params, const Mount& mount,
+               const std::function<void(const OrientationSample&)>& each, double rate_hz = 0);
 
 }  // namespace emu::host

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -118,14 +119,12 @@ void smooth_backward(const FilterInfo& info, const ParamValues& pv, const std::v
 
 }  // namespace
 
-std::vector<OrientationSample> fuse(const ImuSeries& series, const std::string& filter, const FilterParams& params,
-                                    const Mount& mount, double rate_hz) {
-    const FilterInfo& info = find_filter(filter);
-    const ParamValues pv = resolve_params(info, params);
-    if (series.samples.empty()) throw std::invalid_argument("fuse: no samples");
-    if (rate_hz < 0 || !std::isfinite(rate_hz))
-        throw std::invalid_argument(fmt::format("fuse: rate {} Hz; expected > 0 (or 0: use t_s)", rate_hz));
-    const Eigen::Matrix3d b_from_s = mount.body_from_sensor();
+namespace {
+
+// fuse's forward pass: each estimate to `emit`, in order.
+template <typename Emit>
+void forward_pass(const FilterInfo& info, const ParamValues& pv, const ImuSeries& series, double rate_hz,
+                  const Eigen::Matrix3d& b_from_s, Emit&& emit) {
     std::unique_ptr<Filter> f = info.make(pv);
     f->set_sensor_axes(b_from_s);
     // Every filter starts from the accelerometer's tilt, so it starts at the first sample that
@@ -137,8 +136,6 @@ std::vector<OrientationSample> fuse(const ImuSeries& series, const std::string& 
     const std::size_t k0 = it == samples.end() ? 0 : static_cast<std::size_t>(it - samples.begin());
     const auto accel_b = [&](const ImuSample& s) -> Eigen::Vector3d { return b_from_s * s.accel_g; };
     const auto gyro_b = [&](const ImuSample& s) -> Eigen::Vector3d { return b_from_s * (s.gyro_dps * quat::kRadPerDeg); };
-    std::vector<OrientationSample> out;
-    out.reserve(samples.size());
     for (std::size_t k = 0; k < samples.size(); ++k) {
         const ImuSample& s = samples[k];
         if (!std::isfinite(s.t_s) || !s.accel_g.allFinite() || !s.gyro_dps.allFinite())
@@ -152,10 +149,45 @@ std::vector<OrientationSample> fuse(const ImuSeries& series, const std::string& 
         else if (k > k0)  // samples before the start sample hold the start attitude
             f->step_flagged(accel_b(s), gyro_b(s), rate_hz > 0 ? 1.0 / rate_hz : s.t_s - samples[k - 1].t_s,
                             s.accel_clipped, s.gyro_clipped);
-        out.push_back(OrientationSample{s.t_s, f->q_nb(), f->p_trace()});
+        emit(OrientationSample{s.t_s, f->q_nb(), f->p_trace()});
     }
-    if (info.make_backward) smooth_backward(info, pv, samples, b_from_s, rate_hz, out);
+}
+
+// fuse's checks before the first sample; the filter's entry and its parameters.
+const FilterInfo& checked_filter(const ImuSeries& series, const std::string& filter, const FilterParams& params,
+                                 double rate_hz, ParamValues& pv) {
+    const FilterInfo& info = find_filter(filter);
+    pv = resolve_params(info, params);
+    if (series.samples.empty()) throw std::invalid_argument("fuse: no samples");
+    if (rate_hz < 0 || !std::isfinite(rate_hz))
+        throw std::invalid_argument(fmt::format("fuse: rate {} Hz; expected > 0 (or 0: use t_s)", rate_hz));
+    return info;
+}
+
+}  // namespace
+
+std::vector<OrientationSample> fuse(const ImuSeries& series, const std::string& filter, const FilterParams& params,
+                                    const Mount& mount, double rate_hz) {
+    ParamValues pv;
+    const FilterInfo& info = checked_filter(series, filter, params, rate_hz, pv);
+    const Eigen::Matrix3d b_from_s = mount.body_from_sensor();
+    std::vector<OrientationSample> out;
+    out.reserve(series.samples.size());
+    forward_pass(info, pv, series, rate_hz, b_from_s, [&out](const OrientationSample& e) { out.push_back(e); });
+    if (info.make_backward) smooth_backward(info, pv, series.samples, b_from_s, rate_hz, out);
     return out;
+}
+
+void fuse_each(const ImuSeries& series, const std::string& filter, const FilterParams& params, const Mount& mount,
+               const std::function<void(const OrientationSample&)>& each, double rate_hz) {
+    ParamValues pv;
+    const FilterInfo& info = checked_filter(series, filter, params, rate_hz, pv);
+    if (info.make_backward) {  // a smoother: every forward estimate first
+        for (const auto& e : fuse(series, filter, params, mount, rate_hz)) each(e);
+        return;
+    }
+    const Eigen::Matrix3d b_from_s = mount.body_from_sensor();
+    forward_pass(info, pv, series, rate_hz, b_from_s, each);
 }
 
 }  // namespace emu::host

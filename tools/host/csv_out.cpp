@@ -4,6 +4,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 namespace emu::host {
@@ -118,9 +119,11 @@ double CsvOut::fixed(double x, int decimals) {
 }
 
 void CsvOut::g9(double x) {
-    // fmt's "{:.9g}" is printf's "%.9g" (checked against glibc in tests/host/test_csv_out.cpp).
+    // fmt's "{:.9g}" is printf's "%.9g" (checked against glibc in tests/host/test_csv_out.cpp);
+    // compiled, so that the format string is not parsed again for each of imu.csv's 3.5 M
+    // numbers (it was most of the time the call took).
     char* p = room(64);
-    used_ += static_cast<std::size_t>(fmt::format_to(p, "{:.9g}", x) - p);
+    used_ += static_cast<std::size_t>(fmt::format_to(p, FMT_COMPILE("{:.9g}"), x) - p);
 }
 
 void CsvOut::uint(std::uint64_t v) { used_ += static_cast<std::size_t>(put_uint(room(24), v)); }

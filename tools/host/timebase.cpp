@@ -93,14 +93,26 @@ SensorTimeline estimate_timeline(const SensorLog& log, SensorKind kind, const Se
     // choice). When the count is the same every tick (a rate whose samples per tick are close
     // to a whole number) the interval stays up to one period wide: the phase is then only known
     // to half a sample period.
+    //
+    // Each tick's time T_k and count N_k (the count so far in its segment) once: the search
+    // below evaluates the width some 150 times over every tick.
+    std::vector<double> tick_T(log.ticks.size()), tick_N(log.ticks.size());
+    for (const auto& [b, e] : segs) {
+        double n = 0;
+        for (std::size_t i = b; i < e; ++i) {
+            n += static_cast<double>(log.ticks[i].samples.size());
+            tick_N[i] = n;
+            tick_T[i] = tick_t(log.ticks[i].tick);
+        }
+    }
     const auto width = [&](double p, std::vector<double>* t0s) {
         double w = 0;
         for (const auto& [b, e] : segs) {
             double lo = -1e300, hi = 1e300, n = 0;
             for (std::size_t i = b; i < e; ++i) {
-                n += static_cast<double>(log.ticks[i].samples.size());
+                n = tick_N[i];
                 if (n == 0) continue;
-                const double Tk = tick_t(log.ticks[i].tick);
+                const double Tk = tick_T[i];
                 lo = std::max(lo, Tk - n * p);
                 hi = std::min(hi, Tk - (n - 1) * p);
             }

@@ -30,6 +30,57 @@ int put_uint(char* p, std::uint64_t v) {
     return n;
 }
 
+constexpr char kPairs[] =
+    "0001020304050607080910111213141516171819202122232425262728293031323334353637383940414243444546474849"
+    "5051525354555657585960616263646566676869707172737475767778798081828384858687888990919293949596979899";
+
+// v's last n decimal digits at [p, p + n) (leading zeros kept), written from the end two at a time.
+inline void put_digits(char* p, std::uint64_t v, int n) {
+    while (n >= 2) {
+        const auto r = static_cast<unsigned>(v % 100);
+        v /= 100;
+        n -= 2;
+        std::memcpy(p + n, kPairs + 2 * r, 2);
+    }
+    if (n) p[0] = static_cast<char>('0' + v % 10);
+}
+
+// How many decimal digits v has (at least one).
+inline int digit_count(std::uint64_t v) {
+    int n = 1;
+    for (; v >= 10000; v /= 10000) n += 4;
+    return n + (v >= 10) + (v >= 100) + (v >= 1000);
+}
+
+// The text of k · 10^-D (and the sign): the integer part (at least one digit), and for D > 0
+// the point and D decimals. D a constant, so that the divisions are multiplications.
+template <int D>
+int write_fixed(char* out, bool negative, std::uint64_t k) {
+    constexpr std::uint64_t kScale = [] {
+        std::uint64_t s = 1;
+        for (int i = 0; i < D; ++i) s *= 10;
+        return s;
+    }();
+    char* p = out;
+    if (negative) *p++ = '-';
+    const std::uint64_t ip = k / kScale;
+    const int ni = digit_count(ip);
+    put_digits(p, ip, ni);
+    p += ni;
+    if (D > 0) {
+        *p++ = '.';
+        put_digits(p, k % kScale, D);
+        p += D;
+    }
+    return static_cast<int>(p - out);
+}
+
+using FixedWriter = int (*)(char*, bool, std::uint64_t);
+constexpr FixedWriter kFixedWriters[kMaxExactDecimals + 1] = {
+    write_fixed<0>, write_fixed<1>, write_fixed<2>,  write_fixed<3>,  write_fixed<4>,
+    write_fixed<5>, write_fixed<6>, write_fixed<7>,  write_fixed<8>,  write_fixed<9>,
+    write_fixed<10>, write_fixed<11>, write_fixed<12>, write_fixed<13>, write_fixed<14>};
+
 }  // namespace
 
 int format_fixed(char* out, double x, int decimals, double* as_read) {
@@ -52,36 +103,9 @@ int format_fixed(char* out, double x, int decimals, double* as_read) {
     const double frac = r - f;
     auto k = static_cast<std::uint64_t>(f);
     if (frac > 0.5 || (frac == 0.5 && (e > 0 || (e == 0 && (k & 1))))) ++k;
-    // k's digits, last first, two at a time, padded to one before the point; then in order
-    // with the point placed `decimals` from the end.
-    static constexpr char kPairs[] =
-        "0001020304050607080910111213141516171819202122232425262728293031323334353637383940414243444546474849"
-        "5051525354555657585960616263646566676869707172737475767778798081828384858687888990919293949596979899";
-    char rev[24];
-    int n = 0;
-    std::uint64_t v = k;
-    while (v >= 100) {
-        const auto r = static_cast<unsigned>(v % 100);
-        v /= 100;
-        rev[n++] = kPairs[2 * r + 1];
-        rev[n++] = kPairs[2 * r];
-    }
-    if (v >= 10) {
-        rev[n++] = kPairs[2 * v + 1];
-        rev[n++] = kPairs[2 * v];
-    } else {
-        rev[n++] = static_cast<char>('0' + v);
-    }
-    while (n < decimals + 1) rev[n++] = '0';
-    char* p = out;
-    if (std::signbit(x)) *p++ = '-';
-    for (int i = n - 1; i >= decimals; --i) *p++ = rev[i];
-    if (decimals > 0) {
-        *p++ = '.';
-        for (int i = decimals - 1; i >= 0; --i) *p++ = rev[i];
-    }
+    const int n = kFixedWriters[decimals](out, std::signbit(x), k);
     if (as_read) *as_read = std::copysign(static_cast<double>(k) / p10, x);
-    return static_cast<int>(p - out);
+    return n;
 }
 
 CsvOut::CsvOut(const std::string& path) : path_(path), buf_(new char[kBufferBytes]) {

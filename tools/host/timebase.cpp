@@ -140,6 +140,9 @@ SensorTimeline estimate_timeline(const SensorLog& log, SensorKind kind, const Se
     tl.rate_hz = total > 0 ? 1.0 / p : std::nan("");  // no sample: nothing measured
     std::vector<double> t0s;
     width(p, &t0s);
+    tl.t_s.reserve(total);  // one allocation each, not a doubling's copies
+    tl.value.reserve(total);
+    tl.clipped.reserve(total);
     for (std::size_t si = 0; si < segs.size(); ++si) {
         const auto [b, e] = segs[si];
         std::size_t n = 0;

@@ -128,16 +128,13 @@ public:
 
     void write_files(const std::string& dir, const sc_core::sc_time& t) override {
         board_.flash.save(dir + "/flash.bin");
-        // The truth at the accelerometer's own sample instants (its clock), for exact scoring.
-        std::vector<double> times;
-        for (std::uint64_t k = 0, n = board_.accel.samples_by(t); k < n; ++k)
-            times.push_back(board_.accel.sample_time(k).to_seconds());
-        write_truth_at(dir + "/truth_accel.csv", *traj_, spec_.mount, times);
+        // The truth at the accelerometer's own sample instants (its clock), for exact scoring;
+        // the instants made row by row, not held (a long run has millions).
+        write_truth_at(dir + "/truth_accel.csv", *traj_, spec_.mount, board_.accel.samples_by(t),
+                       [this](std::uint64_t k) { return board_.accel.sample_time(k).to_seconds(); });
         // And at the gyro's (its own clock: internal oscillator or PLL).
-        times.clear();
-        for (std::uint64_t k = 0, n = board_.gyro.samples_by(t); k < n; ++k)
-            times.push_back(board_.gyro.sample_time(k).to_seconds());
-        write_truth_at(dir + "/truth_gyro.csv", *traj_, spec_.mount, times);
+        write_truth_at(dir + "/truth_gyro.csv", *traj_, spec_.mount, board_.gyro.samples_by(t),
+                       [this](std::uint64_t k) { return board_.gyro.sample_time(k).to_seconds(); });
     }
 
     bool write_truth(const std::string& dir, const sc_core::sc_time& t, host::TruthTable* kept,

@@ -83,10 +83,15 @@ void write_truth_csv(const std::string& path, const motion::Trajectory& traj, co
 
 void write_truth_at(const std::string& path, const motion::Trajectory& traj, const motion::Mount& mount,
                     const std::vector<double>& times_s) {
+    write_truth_at(path, traj, mount, times_s.size(), [&times_s](std::uint64_t k) { return times_s[k]; });
+}
+
+void write_truth_at(const std::string& path, const motion::Trajectory& traj, const motion::Mount& mount,
+                    std::uint64_t n, const std::function<double(std::uint64_t)>& time_s) {
     host::CsvOut f(path);
     f.text(kHeader);
     const Eigen::Matrix3d s_from_b = motion::sensor_from_body(mount);
-    for (double t : times_s) row(f, t, traj, s_from_b, nullptr);
+    for (std::uint64_t k = 0; k < n; ++k) row(f, time_s(k), traj, s_from_b, nullptr);
     f.close();
 }
 

@@ -2,6 +2,8 @@
 // and docs/conventions.md): at a uniform rate, and at given instants (a sensor's own samples).
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,5 +21,9 @@ void write_truth_csv(const std::string& path, const motion::Trajectory& traj, co
                      double rate_hz, double duration_s, host::TruthTable* kept = nullptr, double keep_to_s = 0);
 void write_truth_at(const std::string& path, const motion::Trajectory& traj, const motion::Mount& mount,
                     const std::vector<double>& times_s);
+// The same at the instants time_s(0), ..., time_s(n - 1), made one at a time (a sensor's samples
+// of a long run are millions: not held).
+void write_truth_at(const std::string& path, const motion::Trajectory& traj, const motion::Mount& mount,
+                    std::uint64_t n, const std::function<double(std::uint64_t)>& time_s);
 
 }  // namespace emu::sim

@@ -137,3 +137,41 @@ TEST_CASE("pipeline: truth rows kept short of what a step asks for: the pipeline
     }
     fs::remove_all(a.parent_path());
 }
+
+TEST_CASE("pipeline: a score that fails leaves the files it always left (the baselines run first, streamed)") {
+    // The steps run in another order than the files and errors say (docs/performance.md, "the
+    // PC side, streamed"): a main score that fails must still leave orientation.csv and
+    // orientation_gyro.csv written whole (no temporary), and no motion.csv.
+    const fs::path a = scratch("late-memory"), b = scratch("late-files");
+    const std::string cmd = std::string(EMU_BINARY) + " run " + EMU_SOURCE_DIR + "/scenarios/walk.yaml -q --out " +
+                            a.string() + " > " + a.string() + ".log 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    fs::create_directories(b);
+    for (const char* f : {"flash.bin", "truth.csv"}) fs::copy_file(a / f, b / f);
+    std::ifstream sf(a / "summary.json");
+    Json summary;
+    sf >> summary;
+    emu::host::PipelineOptions o = options_of(summary);
+    o.score_from_s = 1e9;  // after every estimate
+    CHECK_THROWS_WITH_AS(emu::host::run_pipeline(b.string(), o), doctest::Contains("no estimate overlaps the truth"),
+                         std::invalid_argument);
+    for (const char* f : {"imu.csv", "ticks.csv", "orientation.csv", "orientation_gyro.csv"}) {
+        CAPTURE(f);
+        CHECK(slurp(a / f) == slurp(b / f));
+    }
+    CHECK_FALSE(fs::exists(b / "orientation_gyro.csv.part"));
+    CHECK_FALSE(fs::exists(b / "motion.csv"));
+    // An unknown parameter of the main filter fails before any estimate is written.
+    const fs::path c = scratch("late-param");
+    fs::create_directories(c);
+    for (const char* f : {"flash.bin", "truth.csv"}) fs::copy_file(a / f, c / f);
+    emu::host::PipelineOptions p = options_of(summary);
+    p.params.values["no_such"] = 1;
+    CHECK_THROWS_WITH_AS(emu::host::run_pipeline(c.string(), p), doctest::Contains("has no parameter 'no_such'"),
+                         std::invalid_argument);
+    CHECK(fs::exists(c / "imu.csv"));
+    CHECK_FALSE(fs::exists(c / "orientation.csv"));
+    CHECK_FALSE(fs::exists(c / "orientation_gyro.csv"));
+    CHECK_FALSE(fs::exists(c / "orientation_gyro.csv.part"));
+    fs::remove_all(a.parent_path());
+}

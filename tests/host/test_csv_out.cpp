@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "tools/host/csv_out.hpp"
 
@@ -101,4 +102,47 @@ TEST_CASE("CsvOut writes what fprintf writes") {
 
 TEST_CASE("CsvOut: a file it cannot open is named") {
     CHECK_THROWS_WITH_AS(CsvOut("/nonexistent-dir/x.csv"), "/nonexistent-dir/x.csv: cannot write", std::runtime_error);
+}
+
+TEST_CASE("CsvOut: a column's memo prints and reads back what fixed() does, repeats and signed zeros included") {
+    // truth.csv's rows print each column through a memo of its previous number
+    // (emu/sim/truth_writer.cpp): the same bytes and values as formatting every number.
+    const std::string a = (std::filesystem::temp_directory_path() / "emu_csv_memo_a.csv").string();
+    const std::string b = (std::filesystem::temp_directory_path() / "emu_csv_memo_b.csv").string();
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-2.0, 2.0);
+    std::vector<double> xs;
+    for (int i = 0; i < 20000; ++i) {
+        const double x = u(rng);
+        const int repeat = static_cast<int>(rng() % 4);  // runs of the same double, as a still wearer gives
+        for (int k = 0; k <= repeat; ++k) xs.push_back(x);
+    }
+    for (double x : {0.0, -0.0, -0.0, 0.0, -1e-12, -1e-12, 1e-12, 0.0000005, 0.0000005, -0.0000005}) xs.push_back(x);
+    std::size_t differ = 0;
+    {
+        CsvOut fa(a), fb(b);
+        CsvOut::FixedMemo memo6, memo9;
+        for (double x : xs) {
+            const double plain6 = fa.fixed(x, 6), memo_6 = fb.fixed(x, 6, memo6);
+            fa.put(',');
+            fb.put(',');
+            const double plain9 = fa.fixed(x, 9), memo_9 = fb.fixed(x, 9, memo9);
+            fa.put('\n');
+            fb.put('\n');
+            differ += std::memcmp(&plain6, &memo_6, sizeof(double)) == 0 && std::memcmp(&plain9, &memo_9, sizeof(double)) == 0
+                          ? 0
+                          : 1;
+        }
+        fa.close();
+        fb.close();
+    }
+    CHECK(differ == 0);
+    std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+    std::stringstream sa, sb;
+    sa << fa.rdbuf();
+    sb << fb.rdbuf();
+    CHECK(sa.str() == sb.str());
+    CHECK(sa.str().find("-0.000000,-0.000000000\n") != std::string::npos);  // -0.0 stays negative
+    std::filesystem::remove(a);
+    std::filesystem::remove(b);
 }

@@ -142,6 +142,19 @@ double CsvOut::fixed(double x, int decimals) {
     return v;
 }
 
+double CsvOut::fixed(double x, int decimals, FixedMemo& memo) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    if (!memo.set || bits != memo.bits) {
+        memo.len = format_fixed(memo.text, x, decimals, &memo.as_read);
+        memo.bits = bits;
+        memo.set = true;
+    }
+    std::memcpy(room(static_cast<std::size_t>(memo.len)), memo.text, static_cast<std::size_t>(memo.len));
+    used_ += static_cast<std::size_t>(memo.len);
+    return memo.as_read;
+}
+
 void CsvOut::g9(double x) {
     // fmt's "{:.9g}" is printf's "%.9g" (checked against glibc in tests/host/test_csv_out.cpp);
     // compiled, so that the format string is not parsed again for each of imu.csv's 3.5 M

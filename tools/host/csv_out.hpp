@@ -38,6 +38,18 @@ public:
     }
     // printf "%.<decimals>f"; returns the value as the file will read back (format_fixed).
     double fixed(double x, int decimals);
+    // The last number a column printed, to print the same double again by copying its text
+    // (truth.csv of a sleeping wearer repeats most columns row after row: 2.9 M rows in night_sleep).
+    struct FixedMemo {
+        std::uint64_t bits = 0;
+        bool set = false;
+        int len = 0;
+        double as_read = 0;
+        char text[kMaxFixedChars];
+    };
+    // fixed(x, decimals), through `memo`: the same bytes and value, formatted only when x's bits
+    // differ from the previous x given with this memo (always with the same decimals).
+    double fixed(double x, int decimals, FixedMemo& memo);
     // printf "%.9g".
     void g9(double x);
     void uint(std::uint64_t v);

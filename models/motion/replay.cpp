@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -59,13 +60,34 @@ struct Table {
     }
 };
 
+// A replay file is a recording of hours at most: a regular file, lines of a few hundred
+// characters. /dev/zero or a 1 GB "line" is refused before it is read into memory (issue #13).
+constexpr std::uintmax_t kMaxReplayBytes = std::uintmax_t{4} << 30;
+constexpr std::size_t kMaxReplayLine = 64 * 1024;
+
 Table read_csv(const std::string& path) {
+    std::error_code ec;
+    const auto st = std::filesystem::status(path, ec);
+    if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+        throw MotionError("file", "replay file '" + path + "' is not a regular file (a folder, a device or a pipe)");
+    if (std::filesystem::is_regular_file(st) && std::filesystem::file_size(path, ec) > kMaxReplayBytes)
+        throw MotionError("file", "replay file '" + path + "' is larger than 4 GiB");
     std::ifstream in(path);
     if (!in) throw MotionError("file", "cannot open replay file '" + path + "'");
     Table t;
     std::string line;
     int n = 0;
-    while (std::getline(in, line)) {
+    std::vector<char> buf(kMaxReplayLine + 2);
+    for (;;) {
+        in.getline(buf.data(), static_cast<std::streamsize>(buf.size()));
+        if (in.fail() && in.gcount() == static_cast<std::streamsize>(buf.size()) - 1)
+            throw MotionError("file", path + ":" + std::to_string(n + 1) + ": a line longer than " +
+                                          std::to_string(kMaxReplayLine) + " characters");
+        if (in.fail() && in.gcount() == 0) break;  // end of file
+        line.assign(buf.data());
+        const bool last = in.eof();
+        in.clear();
+        if (last && line.empty()) break;
         ++n;
         if (!line.empty() && line.back() == '\r') line.pop_back();
         const std::string s = trim(line);

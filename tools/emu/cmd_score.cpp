@@ -1,6 +1,7 @@
 // `emu score`: compares orientation.csv with truth.csv (tools/host/metrics.hpp,
 // docs/metrics.md), or runs filters on BROAD trials and scores their inclination
 // (tools/host/broad.hpp): by default the eight shipped in data/broad, in both conditions.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -58,6 +59,11 @@ int run_truth(const Options& o) {
         throw std::invalid_argument("expected ORIENTATION.csv TRUTH.csv, or --broad [TRIAL...] (see emu score --help)");
     const auto est = host::read_orientation_csv(o.est);
     const auto truth = host::read_truth_csv(o.truth);
+    // Rows without an attitude (nan: a gap in a recorded truth) are not scored: said, not hidden.
+    const auto no_attitude = static_cast<std::size_t>(std::count(truth.valid.begin(), truth.valid.end(), false));
+    if (no_attitude)
+        std::fprintf(stderr, "emu score: %s: %zu of %zu rows have no attitude (nan): the estimate is not scored there\n",
+                     o.truth.c_str(), no_attitude, truth.valid.size());
     const host::OrientationScore s = host::score_orientation(est, truth, o.from_s);
     std::printf("emu score: %s against %s, %zu samples\n", o.est.c_str(), o.truth.c_str(), s.samples);
     std::printf("  %-6s %9s %11s %10s %12s\n", "angle", "corr", "rel_rms_%", "rmse_deg", "max_err_deg");
@@ -68,6 +74,7 @@ int run_truth(const Options& o) {
         auto j = host::score_json(s);
         j["estimate"] = o.est;
         j["truth"] = o.truth;
+        j["truth_rows_without_attitude"] = no_attitude;
         if (o.from_s > -1e299) j["from_s"] = o.from_s;
         write_json(o.json, j);
     }

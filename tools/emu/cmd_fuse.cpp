@@ -51,7 +51,8 @@ int list_filters() {
     for (const auto& f : host::filter_registry()) {
         std::printf("%-14s %s\n", f.name.c_str(), f.description.c_str());
         for (const auto& p : f.params)
-            std::printf("    %-16s %-10g %s\n", p.name.c_str(), p.default_value, p.meaning.c_str());
+            std::printf("    %-16s %-10g %s [%s%g .. %g]\n", p.name.c_str(), p.default_value, p.meaning.c_str(),
+                        p.whole ? "whole, " : "", p.min_value, p.max_value);
     }
     return 0;
 }

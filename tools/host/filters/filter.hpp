@@ -58,6 +58,9 @@ public:
         static const std::vector<Estimate> none;
         return none;
     }
+    // How many of the last estimates (the current one included) a later step may still revise:
+    // fuse() keeps that many back before it uses them. 0 for a filter that never revises.
+    virtual std::size_t revisable() const { return 0; }
 };
 
 // One tunable parameter, with its default and where the default comes from, and the values it

@@ -2,6 +2,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <deque>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -93,27 +94,14 @@ void smooth_backward(const FilterInfo& info, const ParamValues& pv, const std::v
     const auto gyro_back = [&](const ImuSample& s) -> Eigen::Vector3d {
         return -(b_from_s * (s.gyro_dps * quat::kRadPerDeg));
     };
-    // The backward estimates first (a step may revise the ones before it: Filter::revised),
-    // then the combination.
-    std::vector<Filter::Estimate> back(n);
-    for (std::size_t i = n; i-- > 0;) {
-        const ImuSample& s = samples[i];
-        if (i == n - 1)
-            f->start(accel_b(samples[k1]), gyro_back(samples[k1]));
-        else if (i < k1)
-            f->step_flagged(accel_b(s), gyro_back(s), rate_hz > 0 ? 1.0 / rate_hz : samples[i + 1].t_s - s.t_s,
-                            s.accel_clipped, s.gyro_clipped);
-        back[i] = {f->q_nb(), f->p_trace()};
-        const std::vector<Filter::Estimate>& rev = f->revised();
-        for (std::size_t j = 0; j < rev.size() && i + j < n; ++j) back[i + j] = rev[rev.size() - 1 - j];
-    }
     const double floor = info.smooth_floor;
-    for (std::size_t i = 0; i < n; ++i) {
+    // Sample i's backward estimate b combined with out[i].
+    const auto combine = [&](std::size_t i, const Filter::Estimate& b) {
         OrientationSample& o = out[i];
-        const double pf = std::isfinite(o.p_trace) ? o.p_trace : 0.0, pb = back[i].p_trace;
+        const double pf = std::isfinite(o.p_trace) ? o.p_trace : 0.0, pb = b.p_trace;
         // Weights 1/(p + floor), scaled by both denominators: one division per sample.
         const double vf = pf + floor, vb = pb + floor;
-        const Eigen::Vector3d df = quat::down_in_body(o.q_nb), db = quat::down_in_body(back[i].q_nb);
+        const Eigen::Vector3d df = quat::down_in_body(o.q_nb), db = quat::down_in_body(b.q_nb);
         const Eigen::Vector3d u = vb * df + vf * db;  // along the combined direction d
         // q = q_f ⊗ δ with δ the shortest rotation taking d to d_f, so that down_in_body(q) = d:
         // δ ∝ (1 + d·d_f, d × d_f), here times |u| (one square root less than FromTwoVectors).
@@ -127,7 +115,29 @@ void smooth_backward(const FilterInfo& info, const ParamValues& pv, const std::v
             delta = Eigen::Quaterniond::FromTwoVectors(u, df);
         o.q_nb = quat::mul(o.q_nb, delta).normalized();
         o.p_trace = vf * vb / (vf + vb) - floor;  // 1 / (1/vf + 1/vb) − floor
+    };
+    // A step may revise the estimates of the last samples (Filter::revised) while they are
+    // revisable(): those wait in `pending` (sample i first, then i+1, ...); the rest are
+    // combined at once, so the pass holds a spell's samples, not the recording's.
+    std::deque<Filter::Estimate> pending;
+    for (std::size_t i = n; i-- > 0;) {
+        const ImuSample& s = samples[i];
+        if (i == n - 1)
+            f->start(accel_b(samples[k1]), gyro_back(samples[k1]));
+        else if (i < k1)
+            f->step_flagged(accel_b(s), gyro_back(s), rate_hz > 0 ? 1.0 / rate_hz : samples[i + 1].t_s - s.t_s,
+                            s.accel_clipped, s.gyro_clipped);
+        pending.push_front({f->q_nb(), f->p_trace()});
+        const std::vector<Filter::Estimate>& rev = f->revised();
+        if (rev.size() > pending.size())
+            throw std::logic_error("fuse: filter " + info.name + " revised an estimate it had not kept revisable");
+        for (std::size_t j = 0; j < rev.size(); ++j) pending[j] = rev[rev.size() - 1 - j];
+        for (const std::size_t keep = f->revisable(); pending.size() > std::max<std::size_t>(keep, 1);) {
+            combine(i + pending.size() - 1, pending.back());
+            pending.pop_back();
+        }
     }
+    for (std::size_t j = pending.size(); j-- > 0;) combine(j, pending[j]);  // pending[j] is sample j now (i = 0)
 }
 
 }  // namespace

@@ -149,6 +149,8 @@ public:
 
     Eigen::Quaterniond q_nb() const override { return q_nb_; }
     const std::vector<Estimate>& revised() const override { return revised_; }
+    // While a spell is buffered its samples are replayed (and revised) when it ends.
+    std::size_t revisable() const override { return revise_ && buffering_ ? inputs_.size() : 0; }
     // The excess variance p, plus the youth of the average: until it has seen tau_s of samples
     // it is not yet the mean it is in steady state, and the smoother should lean on the other pass
     // (accel_tilt_noise_deg², fading linearly in the average's age).

@@ -43,3 +43,9 @@ include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+# libFuzzer targets (tests/fuzz): only with clang, through the `fuzz` preset (scripts/fuzz.sh).
+option(EMU_FUZZ "Build the libFuzzer targets in tests/fuzz (clang++ only)" OFF)
+if(EMU_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

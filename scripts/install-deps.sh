@@ -9,7 +9,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev doctest-dev    # command line, JSON outputs, unit tests
   gnuplot-nox                                    # emu plot: PNG figures of a run
   zlib1g-dev                                     # the BROAD trials in data/broad (.cols.gz)
-)
+  clang libclang-rt-14-dev                       # scripts/fuzz.sh: libFuzzer, ASan, UBSan runtimes
+)                                                # (libclang-rt is only a Recommends of clang)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -57,7 +57,7 @@ ParamValues resolve_params(const FilterInfo& info, const FilterParams& given) {
             throw std::invalid_argument(fmt::format("filter '{}' has no parameter '{}' (parameters: {})", info.name,
                                                     name, names.empty() ? "none" : names));
         }
-        const auto spec = std::find_if(info.params.begin(), info.params.end(), [&](const ParamSpec& ps) { return ps.name == name; });
+        const auto spec = std::find_if(info.params.begin(), info.params.end(), [&name = name](const ParamSpec& ps) { return ps.name == name; });
         if (!(value >= spec->min_value && value <= spec->max_value) || (spec->whole && value != std::floor(value)))
             throw std::invalid_argument(fmt::format("filter '{}': parameter {} = {} is out of range: expected {}{} to {} ({})",
                                                     info.name, name, value, spec->whole ? "a whole number " : "",

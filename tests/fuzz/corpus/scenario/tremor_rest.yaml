@@ -1,0 +1,24 @@
+# Parkinsonian rest tremor at 5 Hz, 2 degrees, with the logger on the wrist.
+name: tremor_rest
+duration_s: 30
+seed: 11
+firmware: logger
+board: imu
+motion:
+  - static: {duration_s: 5}
+  - tremor: {duration_s: 20, freq_hz: 5, amplitude_deg: 2, axis: x}
+  - static: {duration_s: 5}
+analysis:                  # the PC side: decode, calibrate, fuse, score (docs/scenarios.md)
+  calibration: calibration/seed_board.json   # measured by emu results from calib_*.yaml
+  filter: robust
+expect:
+  fifo_overflows: 0
+  accel_max_fill: 13        # 11-12 samples per 0.1 s tick with the seed's +10 % accelerometer clock
+  max_isr_us: 15000         # the logger reads both FIFOs and programs the flash in its ISR
+  min_sleep_fraction: 0.75
+  flash_hazards: 0
+  i2c_violations: 0
+  brown_outs: 0
+  findings_errors: 0
+  max_inclination_rmse_deg: 0.5  # measured 0.07 deg
+  inclination_beats: [gyro, madgwick]  # measured robust 0.0568 deg, gyro 0.143, madgwick 0.113 (2026-12-17)

@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -59,14 +60,47 @@ struct Table {
     }
 };
 
+// Bounds on a replay file (as tools/host/csv.hpp's on the PC side's CSVs, issue #13): a regular
+// file (/dev/zero read until memory ran out, found by tests/fuzz's scenario target), at most
+// 4 GiB, lines of at most 64 KiB.
+constexpr std::uintmax_t kMaxReplayBytes = std::uintmax_t{4} << 30;
+constexpr std::size_t kMaxReplayLine = 64 * 1024;
+
+void check_replay_file(const std::string& path) {
+    std::error_code ec;
+    const auto st = std::filesystem::status(path, ec);
+    if (!std::filesystem::exists(st)) throw MotionError("file", "cannot open replay file '" + path + "': no such file");
+    if (!std::filesystem::is_regular_file(st))
+        throw MotionError("file", "replay file '" + path + "' is not a regular file (a folder, a device?); expected a CSV");
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (ec) throw MotionError("file", "replay file '" + path + "': " + ec.message());
+    if (size > kMaxReplayBytes)
+        throw MotionError("file", "replay file '" + path + "': " + std::to_string(size) +
+                                      " bytes, more than the 4 GiB a recording can be");
+}
+
 Table read_csv(const std::string& path) {
+    check_replay_file(path);
     std::ifstream in(path);
     if (!in) throw MotionError("file", "cannot open replay file '" + path + "'");
     Table t;
     std::string line;
     int n = 0;
-    while (std::getline(in, line)) {
+    // Lines are read into a bounded buffer: one 1 GB "line" must not take gigabytes.
+    std::vector<char> buf(kMaxReplayLine + 2);
+    for (;;) {
+        in.getline(buf.data(), static_cast<std::streamsize>(buf.size()));
+        if (in.bad()) throw MotionError("file", path + ":" + std::to_string(n + 1) + ": read error");
+        if (in.fail() && in.gcount() == static_cast<std::streamsize>(buf.size()) - 1)
+            throw MotionError("file", path + ":" + std::to_string(n + 1) + ": a line longer than " +
+                                          std::to_string(kMaxReplayLine) + " characters");
+        if (in.fail() && in.gcount() == 0) break;  // end of file
+        const bool last = in.eof();
+        // gcount counts the newline taken; a NUL in the line is kept (then not a number).
+        line.assign(buf.data(), static_cast<std::size_t>(in.gcount()) - (last ? 0 : 1));
+        in.clear();
         ++n;
+        if (last && line.empty()) break;
         if (!line.empty() && line.back() == '\r') line.pop_back();
         const std::string s = trim(line);
         if (s.empty() || s[0] == '#') continue;

@@ -103,6 +103,20 @@ TEST_CASE("motion: bad replay files throw MotionError on the file key with the l
             MESSAGE(e.what());
         }
     }
+    // Bounded (found by tests/fuzz): a device is refused before a read, a line beyond 64 KiB at its line.
+    for (const auto& [spec, msg] : {std::pair<SegmentSpec, std::string>{seg("replay", {}, {{"file", "/dev/zero"}}),
+                                                                        "not a regular file"},
+                                    {write("g.csv", ("t_s,ax_g,ay_g,az_g\n0,0,0,1\n" + std::string(70000, '1')).c_str()),
+                                     "g.csv:3: a line longer than 65536"}}) {
+        CAPTURE(msg);
+        try {
+            make_profile({spec}, Mount{}, 1, dir);
+            FAIL("no error");
+        } catch (const MotionError& e) {
+            CHECK(std::string(e.what()).find(msg) != std::string::npos);
+            CHECK(e.key() == "file");
+        }
+    }
     // t_s and rate_hz together.
     const SegmentSpec both = seg("replay", {{"rate_hz", 10}}, {{"file", "b.csv"}});
     CHECK_THROWS_AS(make_profile({both}, Mount{}, 1, dir), MotionError);

@@ -4,6 +4,7 @@
 # TARGET/, each must pass), then fuzzing from the seed corpus (tests/fuzz/corpus/TARGET/).
 # Exit 1 if any target crashes, leaks, hangs (-timeout) or runs out of memory; the input that
 # did it is in build/fuzz/artifacts/TARGET/ (docs/testing.md, "Fuzzing", says what to do then).
+# tests/fuzz/TARGET.dict, when there is one, is its libFuzzer dictionary.
 #   scripts/fuzz.sh            # the CI smoke: 20 s per target
 #   scripts/fuzz.sh 600        # a longer search, 10 min per target
 #   scripts/fuzz.sh 60 csv     # one target
@@ -26,6 +27,9 @@ for t in "${targets[@]}"; do
   mkdir -p "$work" "$artifacts"
   # -timeout: one input taking 10 s is a hang; -rss_limit_mb: CI's machine has a few GB.
   opts=(-timeout=10 -rss_limit_mb=2048 -artifact_prefix="$artifacts/" -print_final_stats=1)
+  dict=tests/fuzz/$t.dict
+  fuzz_opts=()
+  if [[ -f $dict ]]; then fuzz_opts+=(-dict="$dict"); fi
   regressions=(tests/fuzz/regressions/$t/*)
   if [[ -e ${regressions[0]} ]]; then
     echo "fuzz: $t: ${#regressions[@]} regression input(s)"
@@ -36,7 +40,7 @@ for t in "${targets[@]}"; do
     fi
   fi
   echo "fuzz: $t: ${seconds} s from tests/fuzz/corpus/$t/"
-  if ! "$bin" "${opts[@]}" -max_total_time="$seconds" "$work" "tests/fuzz/corpus/$t" >"$artifacts/fuzz.log" 2>&1; then
+  if ! "$bin" "${opts[@]}" "${fuzz_opts[@]}" -max_total_time="$seconds" "$work" "tests/fuzz/corpus/$t" >"$artifacts/fuzz.log" 2>&1; then
     tail -n 60 "$artifacts/fuzz.log"
     echo "fuzz: $t FAILED; the input is in $artifacts/ (log: $artifacts/fuzz.log)" >&2
     failed+=("$t")

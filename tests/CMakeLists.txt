@@ -7,6 +7,8 @@ file(GLOB_RECURSE EMU_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 list(FILTER EMU_TEST_SOURCES EXCLUDE REGEX "/tests/host/")
 # tests/conformance has its own binary (tests/conformance/CMakeLists.txt).
 list(FILTER EMU_TEST_SOURCES EXCLUDE REGEX "/tests/conformance/")
+# tests/fuzz holds the libFuzzer targets (clang only, the fuzz preset: tests/fuzz/CMakeLists.txt).
+list(FILTER EMU_TEST_SOURCES EXCLUDE REGEX "/tests/fuzz/")
 add_executable(emu_tests ${EMU_TEST_SOURCES})
 target_include_directories(emu_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(emu_tests PRIVATE emu_sim doctest::doctest)

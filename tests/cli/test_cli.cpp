@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/run_emu.hpp"
 #include "support/scratch.hpp"
 #include "support/sanitizer.hpp"
 #include <sys/wait.h>
@@ -19,22 +20,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    int exit_code;
-    std::string output;  // stdout and stderr
-};
+using Result = emu::test::EmuResult;
 
 fs::path scratch() { return emu::test::scratch_folder("cli"); }
 
-Result run_emu(const std::string& args) {
-    const fs::path log = scratch() / "log.txt";
-    const std::string cmd = std::string(EMU_BINARY) + " " + args + " > " + log.string() + " 2>&1";
-    const int status = std::system(cmd.c_str());
-    std::ifstream f(log);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-}
+Result run_emu(const std::string& args) { return emu::test::run_emu_in(args, scratch()); }
 
 std::string read_file(const fs::path& p) {
     std::ifstream f(p, std::ios::binary);

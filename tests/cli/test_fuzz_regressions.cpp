@@ -11,34 +11,23 @@
 #include <sstream>
 #include <string>
 
+#include "support/run_emu.hpp"
+#include "support/scratch.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    int exit_code;
-    std::string output;  // stdout and stderr
-};
-
-Result run_emu(const std::string& args, const fs::path& dir) {
-    const fs::path log = dir / "log.txt";
-    const std::string cmd = std::string(EMU_BINARY) + " " + args + " > " + log.string() + " 2>&1";
-    const int status = std::system(cmd.c_str());
-    std::ifstream f(log);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-}
+using emu::test::run_emu_in;
 
 }  // namespace
 
 TEST_CASE("fuzz regression: a replay segment whose file is /dev/zero is exit 2 naming it, at once") {
     // fuzz_scenario: the replay reader read /dev/zero as one endless line (a hang, then out of memory).
-    const fs::path dir = fs::temp_directory_path() / ("emu-fuzzreg-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
+    const fs::path dir = emu::test::scratch_folder("fuzzreg");
     const std::string scenario = std::string(EMU_SOURCE_DIR) + "/tests/fuzz/regressions/scenario/replay_dev_zero.yaml";
     const auto t0 = std::chrono::steady_clock::now();
-    const Result r = run_emu("run " + scenario + " --out " + (dir / "out").string(), dir);
+    const auto r = run_emu_in("run " + scenario + " --out " + (dir / "out").string(), dir);
     const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     CAPTURE(r.output);
     CHECK(r.exit_code == 2);
@@ -46,5 +35,4 @@ TEST_CASE("fuzz regression: a replay segment whose file is /dev/zero is exit 2 n
     CHECK(r.output.find("/dev/zero' is not a regular file") != std::string::npos);
     CHECK_FALSE(fs::exists(dir / "out"));
     CHECK(took_s < 30);  // a refusal, not a read: the hang it was ran until the memory ran out
-    fs::remove_all(dir);
 }

@@ -93,6 +93,9 @@ TEST_CASE("motion: bad replay files throw MotionError on the file key with the l
         {write("d.csv", "t_s,ax_g,ay_g,az_g\n0,0,0,1\n1,0,1\n"), "d.csv:3: 3 cells"},
         {write("e.csv", "ax_g,ay_g,az_g\n0,0,1\n0,0,1\n"), "rate_hz"},
         {write("f.csv", "t_s,ax_g,ay_g,az_g\n0,0,0,1\n"), "at least 2"},
+        // Bounded (found by tests/fuzz): a device is refused before a read, a line beyond 64 KiB at its line.
+        {seg("replay", {}, {{"file", "/dev/zero"}}), "not a regular file"},
+        {write("g.csv", ("t_s,ax_g,ay_g,az_g\n0,0,0,1\n" + std::string(70000, '1')).c_str()), "g.csv:3: a line longer than 65536"},
     };
     for (const auto& [spec, msg] : cases) {
         CAPTURE(msg);
@@ -103,20 +106,6 @@ TEST_CASE("motion: bad replay files throw MotionError on the file key with the l
             CHECK(std::string(e.what()).find(msg) != std::string::npos);
             CHECK((e.key() == "file" || e.key() == "rate_hz"));
             MESSAGE(e.what());
-        }
-    }
-    // Bounded (found by tests/fuzz): a device is refused before a read, a line beyond 64 KiB at its line.
-    for (const auto& [spec, msg] : {std::pair<SegmentSpec, std::string>{seg("replay", {}, {{"file", "/dev/zero"}}),
-                                                                        "not a regular file"},
-                                    {write("g.csv", ("t_s,ax_g,ay_g,az_g\n0,0,0,1\n" + std::string(70000, '1')).c_str()),
-                                     "g.csv:3: a line longer than 65536"}}) {
-        CAPTURE(msg);
-        try {
-            make_profile({spec}, Mount{}, 1, dir);
-            FAIL("no error");
-        } catch (const MotionError& e) {
-            CHECK(std::string(e.what()).find(msg) != std::string::npos);
-            CHECK(e.key() == "file");
         }
     }
     // t_s and rate_hz together.

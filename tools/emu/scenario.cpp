@@ -74,7 +74,7 @@ Node load_with_includes(const std::string& path, int depth) {
     fs::path other(inc->scalar);
     if (other.is_relative()) other = fs::path(path).parent_path() / other;
     try {
-        host::check_input_file(other.string(), 1 << 20, "a scenario file (YAML) to include");
+        host::check_input_file(other.string(), kMaxScenarioBytes, "a scenario file (YAML) to include");
     } catch (const host::InputFileError& e) {
         fail_at(inc->where, fmt::format("key 'include': {}", e.what()));
     }

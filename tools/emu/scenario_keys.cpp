@@ -209,11 +209,9 @@ void read_analysis(const Node& n, Scenario& sc) {
         only_keys(*v, "analysis.params (of filter " + p.filter + ")", pnames);
         for (const auto& kv : v->map) {
             const auto spec = std::find_if(info.params.begin(), info.params.end(), [&](const host::ParamSpec& ps) { return ps.name == kv.first; });
-            const double x = read_number(kv.second, "analysis.params." + kv.first, spec->min_value, spec->max_value,
-                                         spec->meaning);
-            if (spec->whole && x != std::floor(x))
-                fail_at(kv.second.where, fmt::format("key 'analysis.params.{}': {} is not a whole number ({})", kv.first,
-                                                     kv.second.scalar, spec->meaning));
+            const double x = read_number(kv.second, "analysis.params." + kv.first, -1e300, 1e300, spec->meaning);
+            if (const std::string why = spec->refuses(x); !why.empty())
+                fail_at(kv.second.where, fmt::format("key 'analysis.params.{}': {} is {}", kv.first, kv.second.scalar, why));
             p.params.values[kv.first] = x;
         }
     }

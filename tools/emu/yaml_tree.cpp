@@ -19,8 +19,6 @@ Where where_of(const std::string& file, const YAML::Mark& m) {
 // A scenario is a few hundred nodes; YAML aliases can make a 1 KB file name billions (each
 // *alias is a copy here). Past this many the file is refused before it is expanded.
 constexpr std::size_t kMaxNodes = 100000;
-// A scenario file is a few KB; anything near this is not one (/dev/zero, a log, a binary).
-constexpr std::uintmax_t kMaxFileBytes = 1 << 20;
 
 struct Converter {
     std::string file;
@@ -84,16 +82,12 @@ Node* Node::find(const std::string& key) {
     return nullptr;
 }
 
-void check_input_file(const std::string& path, std::uintmax_t max_bytes, const std::string& what) {
+Node parse_yaml_file(const std::string& path) {
     try {
-        host::check_input_file(path, max_bytes, what);
+        host::check_input_file(path, kMaxScenarioBytes, "a scenario file (YAML, a few KB)");
     } catch (const host::InputFileError& e) {
         throw ScenarioError(fmt::format("{}: error: {}", e.shown_path, e.reason));
     }
-}
-
-Node parse_yaml_file(const std::string& path) {
-    check_input_file(path, kMaxFileBytes, "a scenario file (YAML, a few KB)");
     YAML::Node y;
     try {
         y = YAML::LoadFile(path);

@@ -38,10 +38,8 @@ struct Node {
     Node* find(const std::string& key);
 };
 
-// Throws ScenarioError "PATH: error: ..." unless path is a regular file of at most max_bytes
-// (a folder, a device such as /dev/zero, a name too long, a file far too big); `what` says
-// what was expected there.
-void check_input_file(const std::string& path, std::uintmax_t max_bytes, const std::string& what);
+// A scenario file is a few KB; anything near this is not one (/dev/zero, a log, a binary).
+inline constexpr std::uintmax_t kMaxScenarioBytes = 1 << 20;
 // Parses a YAML file (throws ScenarioError "FILE:LINE:COL: error: not valid YAML: ..."), at most
 // 1 MiB and 100 000 values once aliases are expanded.
 Node parse_yaml_file(const std::string& path);

@@ -72,6 +72,9 @@ struct ParamSpec {
     std::string meaning;  // with unit and source, one line
     double min_value = 0, max_value = 1e6;
     bool whole = false;   // a switch or a count: whole numbers only
+    // "" if v is a value this parameter can take, else why not ("out of range: expected 0 to
+    // 1e+06 (meaning)"): the one check --param (resolve_params) and analysis.params share.
+    std::string refuses(double v) const;
 };
 
 // Values given with --param name=value; the filter's defaults fill the rest.

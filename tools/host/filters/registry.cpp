@@ -25,6 +25,13 @@ void FilterParams::set(const std::string& text) {
     values[name] = v;
 }
 
+std::string ParamSpec::refuses(double v) const {
+    if (!(v >= min_value && v <= max_value))
+        return fmt::format("out of range: expected {}{} to {} ({})", whole ? "a whole number " : "", min_value, max_value, meaning);
+    if (whole && v != std::floor(v)) return fmt::format("not a whole number ({})", meaning);
+    return "";
+}
+
 double ParamValues::operator()(const std::string& name) const {
     const auto it = all.find(name);
     if (it == all.end()) throw std::logic_error("filter parameter '" + name + "' is not declared");
@@ -59,10 +66,8 @@ ParamValues resolve_params(const FilterInfo& info, const FilterParams& given) {
                                                     name, names.empty() ? "none" : names));
         }
         const auto spec = std::find_if(info.params.begin(), info.params.end(), [&name = name](const ParamSpec& ps) { return ps.name == name; });
-        if (!(value >= spec->min_value && value <= spec->max_value) || (spec->whole && value != std::floor(value)))
-            throw std::invalid_argument(fmt::format("filter '{}': parameter {} = {} is out of range: expected {}{} to {} ({})",
-                                                    info.name, name, value, spec->whole ? "a whole number " : "",
-                                                    spec->min_value, spec->max_value, spec->meaning));
+        if (const std::string why = spec->refuses(value); !why.empty())
+            throw std::invalid_argument(fmt::format("filter '{}': parameter {} = {} is {}", info.name, name, value, why));
         v.all[name] = value;
     }
     return v;
@@ -132,17 +137,13 @@ void smooth_backward(const FilterInfo& info, const ParamValues& pv, const std::v
         if (rev.size() > pending.size())
             throw std::logic_error("fuse: filter " + info.name + " revised an estimate it had not kept revisable");
         for (std::size_t j = 0; j < rev.size(); ++j) pending[j] = rev[rev.size() - 1 - j];
-        for (const std::size_t keep = f->revisable(); pending.size() > std::max<std::size_t>(keep, 1);) {
+        for (const std::size_t keep = f->revisable(); pending.size() > keep;) {
             combine(i + pending.size() - 1, pending.back());
             pending.pop_back();
         }
     }
     for (std::size_t j = pending.size(); j-- > 0;) combine(j, pending[j]);  // pending[j] is sample j now (i = 0)
 }
-
-}  // namespace
-
-namespace {
 
 // fuse's forward pass: each estimate to `emit`, in order; a filter's revisions of estimates
 // already emitted to `revise(rev, k)` (rev.back() is sample k's).
@@ -191,12 +192,9 @@ const FilterInfo& checked_filter(const ImuSeries& series, const std::string& fil
     return info;
 }
 
-}  // namespace
-
-std::vector<OrientationSample> fuse(const ImuSeries& series, const std::string& filter, const FilterParams& params,
-                                    const Mount& mount, double rate_hz) {
-    ParamValues pv;
-    const FilterInfo& info = checked_filter(series, filter, params, rate_hz, pv);
+// fuse() once its filter and parameters are checked.
+std::vector<OrientationSample> fuse_checked(const FilterInfo& info, const ParamValues& pv, const ImuSeries& series,
+                                            const Mount& mount, double rate_hz) {
     const Eigen::Matrix3d b_from_s = mount.body_from_sensor();
     std::vector<OrientationSample> out;
     out.reserve(series.samples.size());
@@ -213,12 +211,21 @@ std::vector<OrientationSample> fuse(const ImuSeries& series, const std::string& 
     return out;
 }
 
+}  // namespace
+
+std::vector<OrientationSample> fuse(const ImuSeries& series, const std::string& filter, const FilterParams& params,
+                                    const Mount& mount, double rate_hz) {
+    ParamValues pv;
+    const FilterInfo& info = checked_filter(series, filter, params, rate_hz, pv);
+    return fuse_checked(info, pv, series, mount, rate_hz);
+}
+
 void fuse_each(const ImuSeries& series, const std::string& filter, const FilterParams& params, const Mount& mount,
                const std::function<void(const OrientationSample&)>& each, double rate_hz) {
     ParamValues pv;
     const FilterInfo& info = checked_filter(series, filter, params, rate_hz, pv);
     if (info.make_backward) {  // a smoother: every forward estimate first
-        for (const auto& e : fuse(series, filter, params, mount, rate_hz)) each(e);
+        for (const auto& e : fuse_checked(info, pv, series, mount, rate_hz)) each(e);
         return;
     }
     const Eigen::Matrix3d b_from_s = mount.body_from_sensor();

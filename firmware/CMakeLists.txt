@@ -21,6 +21,10 @@ foreach(src ${EMU_TEST_FIRMWARE})
   emu_add_firmware(${fw} SOURCES ${src} ${EMU_FIRMWARE_DRIVERS} INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/firmware/drivers)
   add_dependencies(emu_firmware_tests ${fw})
 endforeach()
+# The same poll loop, read from two call sites: no loop the CPU fast-forwards (test_cpu.cpp).
+emu_add_firmware(fw_poll_exit_plain SOURCES ${PROJECT_SOURCE_DIR}/tests/firmware/fw_poll_exit.c
+                 DEFINITIONS POLL_TWO_SITES=1)
+add_dependencies(emu_firmware_tests fw_poll_exit_plain)
 
 # The polling benchmark (bench/): the self-test busy-polling a 100 kB UART transmit.
 emu_add_firmware(selftest_busy_uart SOURCES ${EMU_SELFTEST_SOURCES} INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/drivers

@@ -11,8 +11,8 @@
 #   firmware_hang, brown_out: no numbered tick is lost (each restart is a gap of unknown
 #     length, and the reset's event record says which reset it was)
 #   uart_bit_errors: the ticks whose bytes lie in a LOG2 block that did not arrive intact (seed 7:
-#     eight blocks, 38 ticks of one sensor or the other)
-#   60 + 38 = 98
+#     eight blocks, 41 ticks of one sensor or the other)
+#   60 + 41 = 101
 name: faulty_night
 duration_s: 3600
 seed: 7
@@ -42,5 +42,5 @@ expect:
   flash_hazards: 12             # the failed page programs of the 3 ticks (each read back, tried at the next page)
   brown_outs: 1
   findings_errors: 1            # the brown-out (the hang the watchdog ends is a warning)
-  max_lost_ticks: 98            # exactly: 60 from the faults on the board, 38 from the cable
-  min_lost_ticks: 98
+  max_lost_ticks: 101           # exactly: 60 from the faults on the board, 41 from the cable
+  min_lost_ticks: 101

@@ -265,6 +265,11 @@ void Cpu::request_reset(ResetKind kind, const sc_time& release_at) {
     reset_event_.notify(SC_ZERO_TIME);
 }
 
+void Cpu::stop_here() {
+    in_kernel_ = true;
+    for (;;) wait();  // no static sensitivity: never resumed
+}
+
 void Cpu::sync() {
     ++stats_.syncs;
     hand_to_kernel(local_time());  // the kernel runs up to local time: steps due by then are its
@@ -484,6 +489,7 @@ void Cpu::dispatch(int irq, int priority) {
 
 std::uint16_t Cpu::api_read(std::uint16_t address, const void* site) {
     const std::uint64_t ff_before = stats_.fast_forwards;
+    reads_skipped_now_ = 0;
     ++stats_.sfr_accesses;
     charge(sfr_access_cycles);
     instruction_boundary();
@@ -512,9 +518,23 @@ std::uint16_t Cpu::api_read(std::uint16_t address, const void* site) {
             for (;;) wait();  // only the end of the run follows
         }
         if (period > SC_ZERO_TIME && to_next > offset_) {
+            // Skip the reads that would sample before the boundary, and only those: reads at
+            // t + period, ..., t + n * period, all before it. The next read, at the first loop
+            // point at or after the boundary, is made, and sees what the boundary changed. (It
+            // skipped one read more, ceil(gap / period), until 2026-12-24: a poll ended one
+            // period after the status changed, and ended on time when an unrelated kernel event
+            // fell inside the wait and split the skip, so the timing depended on such events:
+            // tests/mcu/test_cpu.cpp "a poll ends at the first read after the change".)
             const std::uint64_t gap = (to_next - offset_).value(), per = period.value();
-            offset_ += sc_time::from_value(per * ((gap + per - 1) / per));  // whole loop periods
-            ++stats_.fast_forwards;
+            const std::uint64_t n = (gap - 1) / per;
+            if (n > 0) {
+                offset_ += sc_time::from_value(per * n);  // whole loop periods
+                // The firmware's reads, made or skipped: a count that no sync in the middle of a
+                // wait changes (the loop skip counts them too, try_skip_loop).
+                stats_.sfr_accesses += n;
+                reads_skipped_now_ = n;
+                ++stats_.fast_forwards;
+            }
         }
     }
     last_read_addr_ = address;
@@ -591,6 +611,7 @@ void Cpu::note_access_loop(bool write, std::uint16_t address, std::uint16_t valu
     Access& a = history_[k];
     const std::uint64_t t_ps = local_time().value();  // times as integer ps: cheaper to compare
     a = {write, address, value, mask, site, t_ps, static_cast<std::uint32_t>(stats_.fast_forwards - ff_before),
+         static_cast<std::uint32_t>(1 + (write ? 0 : reads_skipped_now_)),
          (std::uint64_t{write} << 48) | (std::uint64_t{address} << 32) | (std::uint64_t{mask} << 16) | value};
     ++history_n_;
     int found = 0;
@@ -632,11 +653,13 @@ void Cpu::try_skip_loop(int len) {
     const int k = static_cast<int>((history_n_ - 1) % kHistory);
     CpuStepped::LoopAccess loop[kLoopMax];
     std::uint32_t ffs = 0;
+    std::uint64_t accesses = 0;  // per period, the fast-forwarded reads in it included
     CpuStepped* owner = nullptr;
     for (int i = 0; i < len; ++i) {
         const Access& a = history_[(k + kHistory - (len - 1 - i)) % kHistory];
         loop[i] = {a.write, a.address, a.value, a.mask, sc_time::from_value(a.t_ps)};
         ffs += a.fast_forwards;
+        accesses += a.accesses;
         if (i == 0) {
             for (CpuStepped* p : ctx_.cpu_stepped)
                 if (p->owns_sfr(a.address)) owner = p;
@@ -661,7 +684,7 @@ void Cpu::try_skip_loop(int len) {
     if (n == 0) return;
     const sc_time skipped = sc_time::from_value(period.value() * n);
     offset_ += skipped;
-    stats_.sfr_accesses += n * static_cast<std::uint64_t>(len);
+    stats_.sfr_accesses += n * accesses;
     stats_.fast_forwards += n * ffs;
     last_read_time_ += skipped;
     loops_skipped_ += n;

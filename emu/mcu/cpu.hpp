@@ -155,10 +155,16 @@ private:
     sc_core::sc_time now_;                       // see local_time()
     void resumed() {  // after every wait(): the kernel ran
         in_kernel_ = false;
+        // sc_stop() in this instant (the run's end, RunControl): SystemC still resumes the
+        // processes due in the current delta, and a CPU resumed so would run on ahead on its
+        // local time, past the end, with no kernel to stop it (it did: a poll that met the end
+        // exactly at a loop point sent 100 ms of UART characters after it). Nothing follows.
+        if (sc_core::sc_get_curr_simcontext()->sim_status() == sc_core::SC_SIM_USER_STOP) stop_here();
         now_ = sc_core::sc_time_stamp();
         pending_cache_.valid = false;
         steps_valid_ = false;
     }
+    [[noreturn]] void stop_here();  // the run has ended: wait for nothing, for ever
     void charge(std::uint64_t cycles) { offset_ += cycles_time(cycles); }
     void sync();
     // Inline: it runs at every SFR access (cpu.cpp, instruction_boundary).
@@ -256,6 +262,7 @@ private:
         const void* site;
         std::uint64_t t_ps;  // local time after the access
         std::uint32_t fast_forwards;  // poll fast-forwards during it
+        std::uint32_t accesses;       // the firmware's accesses it stands for: 1 + reads its fast-forward skipped
         std::uint64_t key;            // write, address, mask, value packed: one compare
     };
     static constexpr int kLoopMax = 8;          // longest loop looked for, in accesses
@@ -275,6 +282,7 @@ private:
     void note_access_loop(bool write, std::uint16_t address, std::uint16_t value, std::uint16_t mask,
                           const void* site, std::uint64_t ff_before);
     void break_loop() { history_n_ = 0; }     // something else happened: no loop across it
+    std::uint64_t reads_skipped_now_ = 0;      // by the current api_read's poll fast-forward
     void try_skip_loop(int len);
     bool fast_paths_ = true;
     bool ends_on_kernel_event_ = false;

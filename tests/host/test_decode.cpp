@@ -94,10 +94,10 @@ TEST_CASE("decode: the example dump of docs/formats.md") {
     CHECK(log.accel.ticks[1].offset == 0x40003D);
     REQUIRE(log.gaps.size() == 1);
     CHECK(log.gaps[0].before_tick == 2);
-    CHECK(log.gaps[0].length_counts == std::optional<std::uint32_t>(13691));
+    CHECK(log.gaps[0].length_counts == std::optional<std::uint32_t>(13692));
     CHECK(log.damaged.empty());
     // Tick 2 comes (2 + 1) periods + the gap after Timer1's start.
-    CHECK(log.tick_time_s(2) == doctest::Approx(3 * kTickPeriod_s + 13691 / 32768.0));
+    CHECK(log.tick_time_s(2) == doctest::Approx(3 * kTickPeriod_s + 13692 / 32768.0));
 }
 
 TEST_CASE("decode: parse by position - samples that look like tick records or erased records are data") {

@@ -124,7 +124,44 @@ TEST_CASE("cpu: a poll loop is fast-forwarded to the register's change, two read
     CHECK(h.global<std::uint32_t>("polls_done") == 2);
     const auto& st = h.mcu->cpu.stats();
     CHECK(st.fast_forwards >= 1);
-    CHECK(st.sfr_accesses < 40);  // not 20000 iterations of the loop
+    // The loop's 40 000 reads are counted (made or skipped), in a few host steps.
+    CHECK(st.sfr_accesses > 39990);
+    CHECK(st.sfr_accesses < 40020);
+    CHECK(st.syncs < 10);
+}
+
+namespace {
+struct PollExit {
+    std::uint16_t tmr_after;
+    std::uint64_t sfr_accesses, fast_forwards;
+};
+PollExit poll_exit(const char* firmware) {
+    FwHarness h(firmware);
+    h.run_for(0.0011);
+    REQUIRE(h.global<std::uint32_t>("done") == 1);
+    return {h.global<std::uint16_t>("tmr_after"), h.mcu->cpu.stats().sfr_accesses, h.mcu->cpu.stats().fast_forwards};
+}
+}  // namespace
+
+// A fast-forwarded poll must end where the loop itself ends: at the first read at or after the
+// change. It ended one loop period later (the skip took the read at the change too) until
+// 2026-12-24, and on time when an unrelated kernel event split the wait: the timing depended on
+// such events (emu run --uart's poll events changed the walk's ISR times). The two firmware
+// builds read IFS0 at the same instants (one access per cycle), so both must see the same TMR1
+// after the loop and count the same reads; SystemC elaborates once per process, hence two cases
+// that check the one figure the read-by-read loop gives.
+constexpr std::uint16_t kTmrAfterPoll = 1;
+TEST_CASE("cpu: a poll made read by read ends at the first read after the change (fw_poll_exit_plain)") {
+    const PollExit plain = poll_exit("fw_poll_exit_plain");
+    CHECK(plain.fast_forwards == 0);
+    CHECK(plain.tmr_after == kTmrAfterPoll);
+    MESSAGE("reads: " << plain.sfr_accesses);
+}
+TEST_CASE("cpu: a fast-forwarded poll ends at the same read as the loop made read by read (fw_poll_exit)") {
+    const PollExit ff = poll_exit("fw_poll_exit");
+    CHECK(ff.fast_forwards >= 1);
+    CHECK(ff.tmr_after == kTmrAfterPoll);
+    MESSAGE("reads: " << ff.sfr_accesses);
 }
 
 TEST_CASE("cpu: a busy loop on a C variable alone is stopped by the hang watchdog and reported") {

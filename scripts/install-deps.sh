@@ -10,6 +10,7 @@ packages=(
   gnuplot-nox                                    # emu plot: PNG figures of a run
   zlib1g-dev                                     # the BROAD trials in data/broad (.cols.gz)
   clang libclang-rt-14-dev                       # scripts/fuzz.sh: libFuzzer, ASan, UBSan runtimes
+  python3-serial picocom tmux                    # the live-UART tests (emu run --uart): pyserial, a terminal
 )                                                # (libclang-rt is only a Recommends of clang)
 missing=()
 for p in "${packages[@]}"; do

@@ -42,6 +42,7 @@ public:
                                   traj_->duration_s(), spec.duration_s));
     }
 
+    board::SerialPeer* pc() override { return board_.pc.get(); }
     std::vector<std::uint8_t> uart_received() const override { return board_.pc->received_bytes(); }
 
     // A `t` was sent and the transfer's closing "END\r\n" (docs/formats.md) has not arrived,

@@ -21,6 +21,7 @@ public:
         f.baud = spec.pc_baud;
         return f;
     }
+    board::SerialPeer* pc() override { return board_.pc.get(); }
     std::vector<std::uint8_t> uart_received() const override { return board_.pc->received_bytes(); }
     std::uint64_t uart_framing_errors() const override { return board_.pc->framing_errors(); }
     double last_rx_s() const override { return board_.pc->last_received_s(); }

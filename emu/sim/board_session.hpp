@@ -17,6 +17,10 @@
 #include "models/core/trace.hpp"
 #include "tools/host/truth_table.hpp"
 
+namespace emu::board {
+class SerialPeer;
+}
+
 namespace emu::sim {
 
 class BoardSession {
@@ -42,6 +46,8 @@ public:
     // Whether the run may go on past its duration (a transfer was requested): the CPU's
     // poll-forever detection must then not take the duration for the end.
     virtual bool may_extend() const { return false; }
+    // The PC end of the UART link (emu run --uart puts it on a live endpoint); null: none.
+    virtual board::SerialPeer* pc() { return nullptr; }
 };
 
 std::unique_ptr<BoardSession> make_selftest_session(const RunSpec& spec, mcu::Pic24fj64gb004& mcu, Diagnostics& diag,

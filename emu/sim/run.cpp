@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "emu/sim/board_session.hpp"
+#include "emu/sim/live_uart.hpp"
 #include "emu/sim/checks.hpp"
 #include "emu/mcu/pic24fj64gb004.hpp"
 #include "emu/sim/perfetto_writer.hpp"
@@ -160,6 +161,11 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
         return host_after_end && t - std::max(host_end_s, board->last_rx_s()) < 2.0;
     });
 
+    // The PC end on a live endpoint, and real-time pacing (emu run --uart, --realtime).
+    std::unique_ptr<LiveUart> live;
+    if (spec.live_uart.mode != LiveUartSpec::Mode::none || spec.live_uart.realtime > 0)
+        live = std::make_unique<LiveUart>("live_uart", spec.live_uart, board->pc());
+
     // sc_stop() at the end of the run is the plan, not news.
     sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
     const double setup_s = seconds_since(wall0);  // the firmware module loaded, the board built
@@ -203,6 +209,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     cpu["crashed"] = cs.crashed;
     if (cs.crashed) cpu["crash"] = cs.crash;
     s["uart"] = {{"pc_received_bytes", r.uart.size()}, {"pc_framing_errors", board->uart_framing_errors()}};
+    if (live) s["uart"]["live"] = live->summary();  // not deterministic: what came in came when it came
     board->summarize(s, t_end);
     s["findings"] = findings_json(diag);
 

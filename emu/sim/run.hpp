@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "emu/board/imu_board.hpp"
+#include "emu/sim/live_uart_spec.hpp"
 #include "tools/host/pipeline.hpp"
 #include "models/motion/trajectory.hpp"
 
@@ -58,6 +59,8 @@ struct RunSpec {
     bool analysis = true;
     host::PipelineOptions pipeline;
     bool plots = false;          // PNG figures into plots/ (tools/host/plot.hpp; needs gnuplot)
+    // emu run --uart / --realtime: the PC end on a live endpoint, real-time pacing (live_uart.hpp).
+    LiveUartSpec live_uart;
 };
 
 struct RunResult {

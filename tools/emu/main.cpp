@@ -14,6 +14,7 @@
 #include "host_commands.hpp"
 #include "scenario.hpp"
 #include "staging_guard.hpp"
+#include "emu/sim/live_uart_spec.hpp"
 #include "emu/sim/run.hpp"
 
 namespace fs = std::filesystem;
@@ -42,25 +43,25 @@ constexpr const char* kOutputFiles[] = {"summary.json", "timing.json",     "uart
                                         "trace.json",   "imu.csv",         "ticks.csv",       "orientation.csv",
                                         "orientation_gyro.csv", "motion.csv", "plots"};
 
-void print_table(const nlohmann::ordered_json& s, const nlohmann::ordered_json& timing, const std::string& out) {
-    std::printf("emu run: %s (firmware %s, seed %llu)\n", s["scenario"].get<std::string>().c_str(),
+void print_table(std::FILE* f, const nlohmann::ordered_json& s, const nlohmann::ordered_json& timing, const std::string& out) {
+    std::fprintf(f, "emu run: %s (firmware %s, seed %llu)\n", s["scenario"].get<std::string>().c_str(),
                 s["firmware"].get<std::string>().c_str(), static_cast<unsigned long long>(s["seed"].get<std::uint64_t>()));
-    std::printf("  simulated       %10.3f s in %.3f s wall (%.0fx real time)\n", s["sim_time_s"].get<double>(),
+    std::fprintf(f, "  simulated       %10.3f s in %.3f s wall (%.0fx real time)\n", s["sim_time_s"].get<double>(),
                 timing["wall_time_s"].get<double>(), timing["speed_x"].get<double>());
-    std::printf("  CPU asleep      %10.1f %%   idle %.1f %%\n", 100 * s["cpu"]["sleep_fraction"].get<double>(),
+    std::fprintf(f, "  CPU asleep      %10.1f %%   idle %.1f %%\n", 100 * s["cpu"]["sleep_fraction"].get<double>(),
                 100 * s["cpu"]["idle_fraction"].get<double>());
     for (const auto& [name, isr] : s["cpu"]["isr"].items())
-        std::printf("  ISR %-10s  %10llu x   mean %.1f us   max %.1f us\n", name.c_str(),
+        std::fprintf(f, "  ISR %-10s  %10llu x   mean %.1f us   max %.1f us\n", name.c_str(),
                     static_cast<unsigned long long>(isr["count"].get<std::uint64_t>()), isr["mean_us"].get<double>(),
                     isr["max_us"].get<double>());
     if (s.contains("fifo")) {
-        std::printf("  FIFO accel      %10d max fill (of 32)   %llu overflows\n", s["fifo"]["accel"]["max_fill"].get<int>(),
+        std::fprintf(f, "  FIFO accel      %10d max fill (of 32)   %llu overflows\n", s["fifo"]["accel"]["max_fill"].get<int>(),
                     static_cast<unsigned long long>(s["fifo"]["accel"]["overflows"].get<std::uint64_t>()));
-        std::printf("  FIFO gyro       %10llu samples          %llu overflows\n",
+        std::fprintf(f, "  FIFO gyro       %10llu samples          %llu overflows\n",
                     static_cast<unsigned long long>(s["fifo"]["gyro"]["samples"].get<std::uint64_t>()),
                     static_cast<unsigned long long>(s["fifo"]["gyro"]["overflows"].get<std::uint64_t>()));
-        std::printf("  flash hazards   %10llu\n", static_cast<unsigned long long>(s["flash"]["hazard_count"].get<std::uint64_t>()));
-        std::printf("  mean current    %10.2f mA   battery life %.1f h\n", s["power"]["mean_current_ma"].get<double>(),
+        std::fprintf(f, "  flash hazards   %10llu\n", static_cast<unsigned long long>(s["flash"]["hazard_count"].get<std::uint64_t>()));
+        std::fprintf(f, "  mean current    %10.2f mA   battery life %.1f h\n", s["power"]["mean_current_ma"].get<double>(),
                     s["power"]["battery_life_h"].get<double>());
     }
     if (s.contains("pc") && s["pc"].contains("source")) {
@@ -69,49 +70,81 @@ void print_table(const nlohmann::ordered_json& s, const nlohmann::ordered_json& 
         const auto rate = [&](const char* k) {
             return pc.contains(k) && pc[k].is_number() ? fmt::format("{:.2f}", pc[k].get<double>()) : std::string("n/a");
         };
-        std::printf("  PC decoded      %10llu ticks from %s   %s   rates %s / %s Hz (accel / gyro)\n",
+        std::fprintf(f, "  PC decoded      %10llu ticks from %s   %s   rates %s / %s Hz (accel / gyro)\n",
                     static_cast<unsigned long long>(pc["ticks"].get<std::uint64_t>()), pc["source"].get<std::string>().c_str(),
                     pc["clean"].get<bool>() ? "clean" : "DAMAGED", rate("accel_rate_hz").c_str(), rate("gyro_rate_hz").c_str());
     } else if (s.contains("pc") && s["pc"].contains("error")) {
-        std::printf("  PC side         failed: %s\n", s["pc"]["error"].get<std::string>().c_str());
+        std::fprintf(f, "  PC side         failed: %s\n", s["pc"]["error"].get<std::string>().c_str());
     }
     if (s.contains("orientation")) {
         const auto& o = s["orientation"];
         // "n/a" where a figure is undefined (the correlation of an angle that never moves).
-        auto f = [](const nlohmann::ordered_json& j, int digits) {
+        auto num = [](const nlohmann::ordered_json& j, int digits) {
             return j.is_number() ? fmt::format("{:.{}f}", j.get<double>(), digits) : std::string("n/a");
         };
-        std::printf("  %-26s roll  corr %s  rel RMS %s %%  RMSE %s deg\n", ("fused " + o["filter"].get<std::string>()).c_str(),
-                    f(o["roll"]["corr"], 4).c_str(), f(o["roll"]["rel_rms_pct"], 1).c_str(), f(o["roll"]["rmse_deg"], 2).c_str());
-        std::printf("  %-26s pitch corr %s  rel RMS %s %%  RMSE %s deg\n", "", f(o["pitch"]["corr"], 4).c_str(),
-                    f(o["pitch"]["rel_rms_pct"], 1).c_str(), f(o["pitch"]["rmse_deg"], 2).c_str());
+        std::fprintf(f, "  %-26s roll  corr %s  rel RMS %s %%  RMSE %s deg\n", ("fused " + o["filter"].get<std::string>()).c_str(),
+                    num(o["roll"]["corr"], 4).c_str(), num(o["roll"]["rel_rms_pct"], 1).c_str(), num(o["roll"]["rmse_deg"], 2).c_str());
+        std::fprintf(f, "  %-26s pitch corr %s  rel RMS %s %%  RMSE %s deg\n", "", num(o["pitch"]["corr"], 4).c_str(),
+                    num(o["pitch"]["rel_rms_pct"], 1).c_str(), num(o["pitch"]["rmse_deg"], 2).c_str());
         std::string base;
         if (o.contains("baselines"))
             for (const auto& [name, b] : o["baselines"].items())
                 base += fmt::format("{}{} {}", base.empty() ? "" : ", ", name == "gyro" ? "gyro only" : name,
-                                    f(b["inclination_rmse_deg"], 2));
-        std::printf("  inclination     %10s deg RMSE (%s deg)\n", f(o["inclination_rmse_deg"], 2).c_str(), base.c_str());
+                                    num(b["inclination_rmse_deg"], 2));
+        std::fprintf(f, "  inclination     %10s deg RMSE (%s deg)\n", num(o["inclination_rmse_deg"], 2).c_str(), base.c_str());
     }
-    std::printf("  UART to PC      %10llu bytes\n",
+    std::fprintf(f, "  UART to PC      %10llu bytes\n",
                 static_cast<unsigned long long>(s["uart"]["pc_received_bytes"].get<std::uint64_t>()));
-    std::printf("  findings        %10zu (%llu errors)\n", s["findings"]["list"].size(),
+    std::fprintf(f, "  findings        %10zu (%llu errors)\n", s["findings"]["list"].size(),
                 static_cast<unsigned long long>(s["findings"]["errors"].get<std::uint64_t>()));
-    if (s["cpu"]["crashed"].get<bool>()) std::printf("  CRASH           %s\n", s["cpu"]["crash"].get<std::string>().c_str());
+    if (s["cpu"]["crashed"].get<bool>()) std::fprintf(f, "  CRASH           %s\n", s["cpu"]["crash"].get<std::string>().c_str());
     for (const auto& [name, c] : s["checks"].items()) {
-        std::printf("  check %-26s %s  %s (limit %g)%s\n", name.c_str(), c["pass"].get<bool>() ? "pass" : "FAIL",
+        std::fprintf(f, "  check %-26s %s  %s (limit %g)%s\n", name.c_str(), c["pass"].get<bool>() ? "pass" : "FAIL",
                     c["value"].is_number() ? fmt::format("{:g}", c["value"].get<double>()).c_str() : "not measured",
                     c["threshold"].is_number() ? c["threshold"].get<double>() : std::nan(""),
                     c.contains("first_t_s") ? fmt::format("  first at t={:.6f} s", c["first_t_s"].get<double>()).c_str() : "");
     }
-    std::printf("  result          %s\n", s["ok"].get<bool>() ? "ok" : "FAILED");
+    std::fprintf(f, "  result          %s\n", s["ok"].get<bool>() ? "ok" : "FAILED");
     std::string files;
-    for (const char* f : kOutputFiles)
-        if (std::string(f) != "timing.json" && fs::exists(fs::path(out) / f)) files += (files.empty() ? "" : ", ") + std::string(f);
-    std::printf("  outputs         %s/ (%s)\n", out.c_str(), files.c_str());
+    for (const char* name : kOutputFiles)
+        if (std::string(name) != "timing.json" && fs::exists(fs::path(out) / name))
+            files += (files.empty() ? "" : ", ") + std::string(name);
+    std::fprintf(f, "  outputs         %s/ (%s)\n", out.c_str(), files.c_str());
+}
+
+// --uart and --realtime as given (checked in run_command).
+struct LiveOptions {
+    std::string uart;
+    std::string realtime;  // "" with realtime_given: the option without a value (1)
+    bool realtime_given = false;
+};
+
+// Fills spec from the options; false (after printing why) when they are not valid.
+bool read_live_options(const LiveOptions& o, emu::sim::LiveUartSpec& spec) {
+    try {
+        if (!o.uart.empty()) emu::sim::parse_live_uart(o.uart, spec);
+    } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "emu run: %s\n", e.what());
+        return false;
+    }
+    if (o.realtime_given) {
+        char* end = nullptr;
+        const double f = o.realtime.empty() ? 1.0 : std::strtod(o.realtime.c_str(), &end);
+        if (!o.realtime.empty() && (*end != '\0' || !(f > 0) || f > 1e9)) {
+            std::fprintf(stderr,
+                         "emu run: --realtime %s: not a speed-up factor; give a number > 0 (1 = real time, 10 = ten "
+                         "times as fast), or nothing for 1, after the scenario: emu run SCENARIO --realtime\n",
+                         o.realtime.c_str());
+            return false;
+        }
+        spec.realtime = f;
+    }
+    return true;
 }
 
 int run_command(const std::string& scenario_path, std::string out, const std::string& firmware,
-                const std::vector<std::string>& traces, const std::vector<std::string>& sets, bool quiet, bool plots) {
+                const std::vector<std::string>& traces, const std::vector<std::string>& sets, bool quiet, bool plots,
+                const LiveOptions& live) {
     emu::cli::Scenario sc;
     try {
         sc = emu::cli::load_scenario(scenario_path, firmware, sets);
@@ -130,8 +163,11 @@ int run_command(const std::string& scenario_path, std::string out, const std::st
             return 2;
         }
     }
+    if (!read_live_options(live, sc.spec.live_uart)) return 2;
+    const bool uart_on_stdio = sc.spec.live_uart.mode == emu::sim::LiveUartSpec::Mode::stdio;
     if (out.empty()) out = (fs::path("out") / sc.spec.name).string();
-    sc.spec.progress = !quiet && isatty(2);
+    // On stdio the terminal is the UART's: no progress line in the middle of the board's output.
+    sc.spec.progress = !quiet && isatty(2) && !uart_on_stdio;
     sc.spec.echo_findings = !quiet;
     sc.spec.plots = plots;
 
@@ -166,7 +202,7 @@ int run_command(const std::string& scenario_path, std::string out, const std::st
     for (const char* name : kOutputFiles) fs::remove_all(fs::path(out) / name, ec);
     for (const auto& f : fs::directory_iterator(staging)) fs::rename(f.path(), fs::path(out) / f.path().filename(), ec);
     fs::remove_all(staging, ec);
-    print_table(r.summary, r.timing, out);
+    print_table(uart_on_stdio ? stderr : stdout, r.summary, r.timing, out);
     return r.ok ? 0 : 1;
 }
 
@@ -184,6 +220,7 @@ int sc_main(int argc, char** argv) {
 
     std::string scenario, out, firmware;
     std::vector<std::string> traces, sets;
+    LiveOptions live;
     bool quiet = false, plots = false;
     auto* run = app.add_subcommand("run", "Run a scenario on the emulated board and write its outputs.");
     run->add_option("scenario", scenario, "Scenario file (YAML), e.g. scenarios/walk.yaml")->required();
@@ -201,7 +238,19 @@ int sc_main(int argc, char** argv) {
     run->add_flag("--quiet,-q", quiet, "No progress line and no findings on stderr");
     run->add_flag("--plots", plots, "Also draw PNG figures into <out>/plots (orientation vs truth, errors, trace of P, "
                                     "samples per tick, FIFO/ISR timeline with --trace perfetto, motion): docs/plots.md");
-    run->footer("Example: emu run scenarios/walk.yaml --out out/walk --trace vcd");
+    run->add_option("--uart", live.uart,
+                    "Put the PC end of the board's serial link on a live endpoint, to talk to the running "
+                    "firmware: pty (a pseudo-terminal; its path is printed: open it with picocom, screen or "
+                    "pyserial), pty:LINK (also a symlink LINK to it), tcp:PORT (127.0.0.1:PORT, 0 = a free "
+                    "port; the run waits for one client) or stdio (this terminal: keys go to the board, its "
+                    "replies come out; the summary goes to stderr). docs/scenarios.md \"Live UART\"");
+    run->add_option("--realtime", live.realtime,
+                    "Pace the simulation at FACTOR times real time (no value: 1, real time), so that a person "
+                    "can type at it; without it a run goes as fast as it can")
+        ->expected(0, 1);
+    run->footer("Examples:\n  emu run scenarios/walk.yaml --out out/walk --trace vcd\n"
+                "  emu run scenarios/walk.yaml --set duration_s=600 --uart pty --realtime\n"
+                "                       then in another terminal: picocom -b 9600 /dev/pts/N, type r, s or t");
 
     const emu::cli::HostCommand check = emu::cli::add_check_command(app);
 
@@ -219,7 +268,10 @@ int sc_main(int argc, char** argv) {
     // Every command reports its own bad input; this is the net under them: an exception no
     // command foresaw is still bad input (exit 2 with its message), never an abort.
     try {
-        if (*run) return run_command(scenario, out, firmware, traces, sets, quiet, plots);
+        if (*run) {
+            live.realtime_given = run->count("--realtime") > 0;
+            return run_command(scenario, out, firmware, traces, sets, quiet, plots, live);
+        }
         if (*check.sub) return check.run();
         for (const auto& h : host)
             if (*h.sub) return h.run();

@@ -1,6 +1,7 @@
 #include "tools/host/signal_cleanup.hpp"
 
 #include <dirent.h>
+#include <termios.h>
 #include <fcntl.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -18,6 +19,8 @@ constexpr std::size_t kPathMax = 4096;
 char g_paths[SignalCleanup::kSlots][kPathMax];   // "" = free
 volatile std::sig_atomic_t g_used[SignalCleanup::kSlots];
 std::atomic<bool> g_installed{false};
+struct termios g_terminal;                      // restore_terminal's settings
+volatile std::sig_atomic_t g_terminal_fd = -1;  // -1: none
 
 struct LinuxDirent64 {
     ino64_t d_ino;
@@ -57,6 +60,7 @@ extern "C" void on_signal(int sig) {
     const int saved = errno;
     for (int i = 0; i < SignalCleanup::kSlots; ++i)
         if (g_used[i]) remove_tree(AT_FDCWD, g_paths[i], 0);
+    if (g_terminal_fd >= 0) tcsetattr(g_terminal_fd, TCSANOW, &g_terminal);
     errno = saved;
     signal(sig, SIG_DFL);  // then die of it, as without the cleanup
     raise(sig);
@@ -95,6 +99,14 @@ int SignalCleanup::add(const std::string& path) {
             return i;
         }
     return -1;
+}
+
+void SignalCleanup::restore_terminal(int fd, const void* termios_bytes, unsigned size) {
+    g_terminal_fd = -1;
+    if (fd < 0 || size != sizeof g_terminal) return;
+    install_once();
+    std::memcpy(&g_terminal, termios_bytes, sizeof g_terminal);
+    g_terminal_fd = fd;  // after the settings are whole
 }
 
 void SignalCleanup::release(int slot) {

@@ -23,6 +23,10 @@ public:
     // act again: a half-moved set of outputs is worse than either.
     static void hold();
     static void unhold();
+    // A terminal put in raw mode (emu run --uart stdio): on such a signal its settings are put
+    // back (tcsetattr is async-signal-safe) before the process dies, so the shell is usable.
+    // `termios_bytes` is a struct termios; fd -1 forgets it.
+    static void restore_terminal(int fd, const void* termios_bytes, unsigned size);
 };
 
 }  // namespace emu::host

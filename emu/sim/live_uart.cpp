@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -123,6 +124,7 @@ LiveUart::LiveUart(sc_core::sc_module_name name, const LiveUartSpec& spec, board
         in_fd_ = 0;
         out_fd_ = 1;
         where_ = "stdio";
+        std::signal(SIGPIPE, SIG_IGN);  // `emu run --uart stdio | head`: the run goes on when the reader leaves
         if (isatty(0)) {
             // Keys go through one at a time and unechoed (the firmware echoes if it wants);
             // Ctrl-C still interrupts (ISIG kept), and a signal puts the terminal back.
@@ -175,7 +177,9 @@ void LiveUart::close_endpoint() {
 void LiveUart::to_endpoint(std::uint8_t byte) {
     ++to_pc_;
     if (out_fd_ < 0) return;
-    const ssize_t n = write(out_fd_, &byte, 1);
+    // A client gone (a closed socket or pipe) must not end the run with SIGPIPE: the byte is
+    // dropped and counted. MSG_NOSIGNAL for the socket; stdio ignores SIGPIPE (constructor).
+    const ssize_t n = spec_.mode == LiveUartSpec::Mode::tcp ? send(out_fd_, &byte, 1, MSG_NOSIGNAL) : write(out_fd_, &byte, 1);
     if (n != 1) ++dropped_;  // full (EAGAIN) or gone (EPIPE, EIO): never wait for a reader
 }
 

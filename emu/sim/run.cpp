@@ -15,6 +15,7 @@
 
 #include "emu/sim/board_session.hpp"
 #include "emu/sim/live_uart.hpp"
+#include "emu/sim/progress.hpp"
 #include "emu/sim/checks.hpp"
 #include "emu/mcu/pic24fj64gb004.hpp"
 #include "emu/sim/perfetto_writer.hpp"
@@ -33,25 +34,16 @@ namespace {
 const sc_time kTransferCap(12 * 3600, SC_SEC);
 
 // Ends the run at the scenario's duration — or later, while a transfer the PC asked for is
-// still coming in (the scenario's duration is the recording time) — and shows progress on a
-// terminal. The end is a real event so the CPU's poll fast-forward and Sleep see it coming.
+// still coming in (the scenario's duration is the recording time). The end is a real event so the CPU's poll fast-forward and Sleep see it coming.
 struct RunControl : sc_core::sc_module {
     SC_HAS_PROCESS(RunControl);
-    RunControl(sc_core::sc_module_name n, sc_time end, bool progress, std::function<bool(const sc_time&)> keep_going)
-        : sc_module(n), end_(end), progress_(progress), wall0_(std::chrono::steady_clock::now()),
-          keep_going_(std::move(keep_going)) {
+    RunControl(sc_core::sc_module_name n, sc_time end, std::function<bool(const sc_time&)> keep_going)
+        : sc_module(n), end_(end), keep_going_(std::move(keep_going)) {
         SC_METHOD(finish);
         sensitive << end_event_;
         dont_initialize();
         end_event_.notify(end_);
-        if (progress_) {
-            SC_METHOD(tick);
-            sensitive << tick_event_;
-            dont_initialize();
-            tick_event_.notify(step());
-        }
     }
-    sc_time step() const { return end_ / 100.0 > sc_time(1, SC_SEC) ? end_ / 100.0 : sc_time(1, SC_SEC); }
     void finish() {
         const sc_time now = sc_core::sc_time_stamp();
         // A transfer in progress: look again in half a second, up to kTransferCap past the end.
@@ -60,21 +52,11 @@ struct RunControl : sc_core::sc_module {
             end_event_.notify(step);
             return;
         }
-        if (progress_) std::fprintf(stderr, "\r%60s\r", "");
         sc_core::sc_stop();
     }
-    void tick() {
-        const double t = sc_core::sc_time_stamp().to_seconds();
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
-        std::fprintf(stderr, "\remu: t = %.1f / %.1f s (%3.0f%%), %.0fx real time ", t, end_.to_seconds(),
-                     100.0 * t / end_.to_seconds(), wall > 0 ? t / wall : 0.0);
-        tick_event_.notify(step());
-    }
     sc_time end_;
-    bool progress_;
-    std::chrono::steady_clock::time_point wall0_;
     std::function<bool(const sc_time&)> keep_going_;
-    sc_core::sc_event end_event_, tick_event_;
+    sc_core::sc_event end_event_;
 };
 
 double us(const sc_time& t) { return t.to_seconds() * 1e6; }
@@ -154,7 +136,11 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     const bool host_after_end = host_end_s > spec.duration_s;
     if (board->may_extend() || host_after_end)
         m->ctx.horizon = end + kTransferCap + sc_time(1, SC_SEC);  // past RunControl's cap
-    RunControl control("run_control", end, spec.progress, [&board, host_end_s, host_after_end](const sc_time& now) {
+    std::unique_ptr<Progress> progress;  // the line on stderr (emu/sim/progress.hpp)
+    if (spec.progress)
+        progress = std::make_unique<Progress>("progress", end, spec.progress_terminal,
+                                              [&board] { return static_cast<std::uint64_t>(board->uart_received().size()); });
+    RunControl control("run_control", end, [&board, host_end_s, host_after_end](const sc_time& now) {
         const double t = now.to_seconds();
         if (host_after_end && t < host_end_s) return true;  // the PC has still to send
         if (board->may_extend()) return board->transfer_pending(now);
@@ -170,6 +156,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
     const double setup_s = seconds_since(wall0);  // the firmware module loaded, the board built
     sc_core::sc_start();
+    if (progress) progress->clear();
     const sc_time t_end = sc_core::sc_time_stamp();
     const double wall_s = seconds_since(wall0);
 
@@ -252,6 +239,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
             const auto& f = cs.isr.at("T1").first_per_start;
             for (std::size_t i = 1; i < f.size(); ++i) po.restart_first_tick_s.push_back(f[i].to_seconds());
         }
+        if (progress) progress->stage("simulation done; the PC side: decode, calibrate, fuse, score");
         try {
             const auto pj = host::run_pipeline(staging_dir, po, &mem);
             for (const auto& [k, v] : pj.items()) s[k] = v;
@@ -270,6 +258,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     truth = host::TruthTable{};  // the PC side is done with it
     pc_lap.emplace(pc);
     if (spec.plots) {
+        if (progress) progress->stage("plots");
         try {
             const auto rep = host::make_plots(staging_dir, staging_dir + "/plots");
             s["plots"] = rep.written.size();

@@ -52,7 +52,8 @@ struct RunSpec {
     bool sosc_crystal = true;
     bool trace_vcd = false;
     bool trace_perfetto = false;  // trace.json (Chrome trace events, Perfetto)
-    bool progress = false;       // progress line on stderr (the CLI sets it when stderr is a tty)
+    bool progress = false;       // progress line on stderr (emu/sim/progress.hpp; the CLI's default, not with -q)
+    bool progress_terminal = false;  // stderr is a terminal: one line redrawn (else a line every few seconds)
     bool echo_findings = false;  // print findings to stderr as they happen
     // The PC side after the run (tools/host/pipeline.hpp: decode, fuse, score against the
     // truth), IMU board only; the scenario's `analysis:` section.

@@ -167,7 +167,8 @@ int run_command(const std::string& scenario_path, std::string out, const std::st
     const bool uart_on_stdio = sc.spec.live_uart.mode == emu::sim::LiveUartSpec::Mode::stdio;
     if (out.empty()) out = (fs::path("out") / sc.spec.name).string();
     // On stdio the terminal is the UART's: no progress line in the middle of the board's output.
-    sc.spec.progress = !quiet && isatty(2) && !uart_on_stdio;
+    sc.spec.progress = !quiet && !uart_on_stdio;
+    sc.spec.progress_terminal = isatty(2);
     sc.spec.echo_findings = !quiet;
     sc.spec.plots = plots;
 
@@ -235,7 +236,8 @@ int sc_main(int argc, char** argv) {
         ->delimiter(',');
     run->add_option("--set", sets, "Override a scenario key, e.g. --set device.accel.clock_ppm=20000 "
                                    "(repeatable; applied after include:)");
-    run->add_flag("--quiet,-q", quiet, "No progress line and no findings on stderr");
+    run->add_flag("--quiet,-q", quiet, "No progress line and no findings on stderr (the progress line: redrawn on a "
+                                   "terminal, a line every 5 s otherwise)");
     run->add_flag("--plots", plots, "Also draw PNG figures into <out>/plots (orientation vs truth, errors, trace of P, "
                                     "samples per tick, FIFO/ISR timeline with --trace perfetto, motion): docs/plots.md");
     run->add_option("--uart", live.uart,

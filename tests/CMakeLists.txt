@@ -9,9 +9,11 @@ list(FILTER EMU_TEST_SOURCES EXCLUDE REGEX "/tests/host/")
 list(FILTER EMU_TEST_SOURCES EXCLUDE REGEX "/tests/conformance/")
 # tests/fuzz holds the libFuzzer targets (clang only, the fuzz preset: tests/fuzz/CMakeLists.txt).
 list(FILTER EMU_TEST_SOURCES EXCLUDE REGEX "/tests/fuzz/")
-add_executable(emu_tests ${EMU_TEST_SOURCES})
+# The sweep file's reader and its point expansion are tested directly (tests/cli/test_sweep_spec.cpp).
+add_executable(emu_tests ${EMU_TEST_SOURCES}
+  ${PROJECT_SOURCE_DIR}/tools/emu/sweep_spec.cpp ${PROJECT_SOURCE_DIR}/tools/emu/yaml_tree.cpp)
 target_include_directories(emu_tests PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(emu_tests PRIVATE emu_sim doctest::doctest)
+target_link_libraries(emu_tests PRIVATE emu_sim doctest::doctest yaml-cpp)
 emu_precompile_headers(emu_tests systemc Eigen/Geometry nlohmann/json.hpp fmt/format.h)
 target_compile_definitions(emu_tests PRIVATE
   EMU_FIRMWARE_DIR="${EMU_FIRMWARE_OUTPUT_DIRECTORY}"

@@ -124,7 +124,8 @@ public:
         s["flash"] = {{"layout_from", fr.from_firmware ? "firmware" : "default"},
                       {"gyro", region(g, fr.gyro)}, {"accel", region(a, fr.accel)},
                       {"overlap_bytes", overlap_bytes(fr)}, {"hazards", hazards},
-                      {"hazard_count", b.flash.hazard_count()}, {"max_erase_count", b.flash.max_erase_count()}};
+                      {"hazard_count", b.flash.hazard_count()}, {"max_erase_count", b.flash.max_erase_count()},
+                      {"page_programs", b.flash.page_programs()}};
         auto per_tick = [](const RegionLayout& r) {
             return nlohmann::ordered_json{{"min", r.per_tick_min}, {"mean", r.per_tick_mean}, {"max", r.per_tick_max}};
         };

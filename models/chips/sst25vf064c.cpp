@@ -421,6 +421,7 @@ void Sst25vf064c::execute(const sc_time& t) {
                        fmt::format("page program at {} writes 1s over programmed 0s: those bits stay 0 (program only "
                                    "clears bits). Erase the sector first",
                                    hex24(a)));
+            ++page_programs_;
             start_busy(t, page_program_time(), a, "page program");
             if (on_operation) on_operation("page program", count, t, busy_until_);
             return;

@@ -118,6 +118,8 @@ public:
     std::uint32_t max_erase_count() const;
     const std::vector<Hazard>& hazards() const { return hazards_; }
     std::uint64_t hazard_count() const { return hazard_count_; }
+    // Page programs that ran (not those refused: write-protected, no WREN, busy, failed by a fault).
+    std::uint64_t page_programs() const { return page_programs_; }
 
     std::uint8_t status(const sc_core::sc_time& t) const;  // as RDSR would read it at t
     bool busy(const sc_core::sc_time& t) const { return t < busy_until_; }
@@ -190,6 +192,7 @@ private:
 
     std::vector<Hazard> hazards_;
     std::uint64_t hazard_count_ = 0;
+    std::uint64_t page_programs_ = 0;
 
     FaultLog* fault_log_ = nullptr;
     std::vector<OpFault> program_faults_, erase_faults_;

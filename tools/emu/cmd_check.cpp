@@ -2,9 +2,9 @@
 // elaborates once per process), up to -j at a time, and reports each one's checks in the order
 // given, so that the output of -j 4 is that of -j 1 line for line.
 #include "cmd_check.hpp"
+#include "tools/host/process_pool.hpp"
 #include "tools/host/spawn.hpp"
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -32,25 +32,14 @@ struct Options {
     unsigned jobs = 1;
 };
 
-// One scenario's run: its child, where its outputs and its stderr go, and how it ended.
+// One scenario's run: where its outputs and its stderr go, and how it ended.
 struct Job {
     std::string scenario;
     fs::path out;        // --out of the child, removed once reported
     fs::path err;        // the child's stderr, replayed when the job is reported
-    pid_t pid = -1;
-    int exit_code = -1;  // -1 while running
+    int exit_code = -1;
     std::string spawn_error;
 };
-
-void start(Job& job, const std::string& exe, const std::vector<std::string>& sets) {
-    std::vector<std::string> args = {exe, "run", job.scenario, "-q", "--out", job.out.string()};
-    for (const auto& s : sets) args.insert(args.end(), {"--set", s});
-    const int rc = host::spawn_process(args, "/dev/null", job.err.string(), job.pid);
-    if (rc != 0) {
-        job.spawn_error = fmt::format("emu check: cannot start {}: {}\n", exe, std::strerror(rc));
-        job.exit_code = 2;
-    }
-}
 
 // Prints what a serial run would have printed for this job: the child's stderr, then one
 // PASS/FAIL/ERROR line. Returns the job's contribution to the exit code (0, 1 or 2).
@@ -116,33 +105,25 @@ int run_check(const Options& o) {
         jobs[i].err = stem + ".stderr";
     }
     int worst = 0;
-    std::size_t next_start = 0, next_report = 0;
-    unsigned running = 0;
-    while (next_report < jobs.size()) {
-        while (running < o.jobs && next_start < jobs.size()) {
-            start(jobs[next_start], exe, o.sets);
-            if (jobs[next_start].pid > 0) ++running;
-            ++next_start;
+    const auto make = [&](std::size_t i) {
+        host::PoolTask t;
+        t.args = {exe, "run", jobs[i].scenario, "-q", "--out", jobs[i].out.string()};
+        for (const auto& set : o.sets) t.args.insert(t.args.end(), {"--set", set});
+        t.stderr_path = jobs[i].err.string();
+        return t;
+    };
+    const auto done = [&](std::size_t i, const host::PoolEnd& end) {
+        Job& job = jobs[i];
+        // A child a signal ended did not run to its end: bad input's ERROR, as before.
+        job.exit_code = end.exit_code >= 128 ? 2 : end.exit_code;
+        if (!end.spawn_error.empty()) {
+            job.spawn_error = fmt::format("emu check: {}\n", end.spawn_error);
+            job.exit_code = 2;
         }
-        // Report every finished job at the head of the list, in order.
-        while (next_report < next_start && jobs[next_report].exit_code >= 0) {
-            const int w = report(jobs[next_report++]);
-            if (w == 2 || (w == 1 && worst == 0)) worst = w;
-        }
-        if (running == 0) continue;
-        int status = 0;
-        const pid_t pid = waitpid(-1, &status, 0);
-        if (pid < 0) {
-            if (errno == EINTR) continue;
-            std::fprintf(stderr, "emu check: waitpid: %s\n", std::strerror(errno));
-            return 2;
-        }
-        for (auto& j : jobs)
-            if (j.pid == pid && j.exit_code < 0) {
-                j.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 2;
-                --running;
-            }
-    }
+        const int w = report(job);
+        if (w == 2 || (w == 1 && worst == 0)) worst = w;
+    };
+    host::run_pool(jobs.size(), o.jobs, make, done);
     return worst;
 }
 

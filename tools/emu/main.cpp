@@ -11,6 +11,7 @@
 #include <systemc>
 
 #include "cmd_check.hpp"
+#include "cmd_sweep.hpp"
 #include "host_commands.hpp"
 #include "scenario.hpp"
 #include "staging_guard.hpp"
@@ -35,7 +36,9 @@ constexpr const char* kDescription =
     "                                               run your own firmware module\n"
     "  emu run scenarios/walk.yaml --set device.preset=ideal --set duration_s=10\n"
     "                                               change any scenario key\n"
-    "  emu run scenarios/fall_forward.yaml           other scenarios: ls scenarios/\n";
+    "  emu run scenarios/fall_forward.yaml           other scenarios: ls scenarios/\n"
+    "  emu sweep sweeps/odr.yaml -j 2                 run a scenario over a grid of key values\n"
+    "                                               (sweep.csv and plots; docs/sweeps.md)\n";
 
 // Every file `emu run` may write into --out.
 constexpr const char* kOutputFiles[] = {"summary.json", "timing.json",     "uart.bin",        "trace.vcd",
@@ -255,6 +258,7 @@ int sc_main(int argc, char** argv) {
                 "                       then in another terminal: picocom -b 9600 /dev/pts/N, type r, s or t");
 
     const emu::cli::HostCommand check = emu::cli::add_check_command(app);
+    const emu::cli::HostCommand sweep = emu::cli::add_sweep_command(app);
 
     const std::vector<emu::cli::HostCommand> host = {
         emu::cli::add_decode_command(app), emu::cli::add_calibrate_command(app), emu::cli::add_fuse_command(app),
@@ -275,6 +279,7 @@ int sc_main(int argc, char** argv) {
             return run_command(scenario, out, firmware, traces, sets, quiet, plots, live);
         }
         if (*check.sub) return check.run();
+        if (*sweep.sub) return sweep.run();
         for (const auto& h : host)
             if (*h.sub) return h.run();
     } catch (const std::bad_alloc&) {

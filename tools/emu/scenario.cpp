@@ -90,8 +90,7 @@ Node load_with_includes(const std::string& path, int depth) {
 
 }  // namespace
 
-Scenario load_scenario(const std::string& path, const std::string& firmware_override,
-                       const std::vector<std::string>& sets) {
+Node load_scenario_tree(const std::string& path, const std::vector<std::string>& sets) {
     Node root = load_with_includes(path, 0);
     for (const auto& s : sets) {
         const auto eq = s.find('=');
@@ -104,7 +103,12 @@ Scenario load_scenario(const std::string& path, const std::string& firmware_over
                        "write it in the scenario file");
         set_path(root, s.substr(0, eq), parse_yaml_value(s.substr(eq + 1), w));
     }
+    return root;
+}
 
+Scenario load_scenario(const std::string& path, const std::string& firmware_override,
+                       const std::vector<std::string>& sets) {
+    const Node root = load_scenario_tree(path, sets);
     Scenario sc;
     sc.path = path;
     sc.spec.base_dir = fs::path(path).parent_path().string();

@@ -26,6 +26,10 @@ struct Scenario {
 Scenario load_scenario(const std::string& path, const std::string& firmware_override = "",
                        const std::vector<std::string>& sets = {});
 
+// The scenario's tree as load_scenario reads it: includes merged, then the sets applied, not yet
+// validated (emu sweep takes a point's identity from it). Throws ScenarioError.
+Node load_scenario_tree(const std::string& path, const std::vector<std::string>& sets = {});
+
 // Where a firmware named in a scenario or on the command line is: a path as given (relative
 // to base_dir if relative), or a name looked up beside the emu binary (bin/firmware/NAME.so).
 std::string resolve_firmware(const std::string& name_or_path, const std::string& base_dir);

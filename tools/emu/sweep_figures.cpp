@@ -1,0 +1,99 @@
+#include "sweep_figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "tools/host/csv.hpp"
+
+namespace emu::cli {
+
+namespace {
+
+// The FIFO depths: MMA8451Q 32 samples (docs/DESIGN's chips.md 1.1, [C]); IMU-3000 512 bytes
+// (chips.md 2.4, [C]). The margin is what was left at the fullest moment.
+constexpr int kAccelFifoSamples = 32;
+constexpr int kGyroFifoBytes = 512;
+
+const nlohmann::json* at(const nlohmann::json& j, const char* pointer) {
+    const nlohmann::json::json_pointer p(pointer);
+    return j.contains(p) && j[p].is_number() ? &j[p] : nullptr;
+}
+
+nlohmann::json value(const nlohmann::json& j, const char* pointer) {
+    const auto* v = at(j, pointer);
+    return v ? *v : nlohmann::json();
+}
+
+// The largest |a| (specific force, g) in a CSV with ax_g, ay_g, az_g columns; null without one.
+nlohmann::json peak_g(const std::string& path) {
+    if (!std::filesystem::exists(path)) return nullptr;
+    const host::CsvTable t = host::read_csv(path);
+    if (!t.has("ax_g") || !t.has("ay_g") || !t.has("az_g") || t.rows.empty()) return nullptr;
+    const std::size_t x = t.column("ax_g"), y = t.column("ay_g"), z = t.column("az_g");
+    double peak = 0;
+    for (const auto& r : t.rows) peak = std::max(peak, std::sqrt(r[x] * r[x] + r[y] * r[y] + r[z] * r[z]));
+    return peak;
+}
+
+}  // namespace
+
+const std::vector<SweepFigure>& sweep_figures() {
+    static const std::vector<SweepFigure> f = {
+        {"battery_life_h", "battery life at the run's mean current, h (power.battery_life_h)"},
+        {"mean_current_ma", "mean supply current, mA (power.mean_current_ma)"},
+        {"sleep_fraction", "fraction of the time the CPU slept (cpu.sleep_fraction)"},
+        {"max_isr_us", "longest ISR of any source, us (max of cpu.isr.*.max_us)"},
+        {"fifo_accel_overflows", "MMA8451Q FIFO overflows (fifo.accel.overflows)"},
+        {"fifo_accel_margin", "MMA8451Q FIFO samples left at its fullest, of 32 (32 - fifo.accel.max_fill)"},
+        {"fifo_gyro_overflows", "IMU-3000 FIFO overflows (fifo.gyro.overflows)"},
+        {"fifo_gyro_margin_bytes", "IMU-3000 FIFO bytes left at its fullest, of 512 (512 - fifo.gyro.max_fill_bytes)"},
+        {"lost_ticks", "Timer1 ticks the PC found missing (pc.lost.ticks)"},
+        {"flash_hazards", "flash misuse the SST25VF064C model saw (flash.hazard_count)"},
+        {"flash_page_programs", "page programs the flash ran (flash.page_programs)"},
+        {"samples_clipped_accel", "accelerometer samples at full scale (pc.samples_clipped.accel)"},
+        {"samples_clipped_gyro", "gyro samples at full scale (pc.samples_clipped.gyro)"},
+        {"inclination_rmse_deg", "fused inclination error against truth, RMS, deg (orientation.inclination_rmse_deg)"},
+        {"fall_peak_true_g", "largest true |a| at the sensor, g (truth_accel.csv): a fall's impact"},
+        {"fall_peak_seen_g", "largest |a| the PC decoded, g (imu.csv): the impact as the logger saw it"},
+        {"findings_errors", "error findings of the run (findings.errors)"},
+    };
+    return f;
+}
+
+std::vector<std::string> sweep_figure_names() {
+    std::vector<std::string> names;
+    for (const auto& f : sweep_figures()) names.push_back(f.name);
+    return names;
+}
+
+nlohmann::ordered_json extract_figures(const nlohmann::json& s, const std::string& run_dir) {
+    nlohmann::ordered_json f;
+    f["battery_life_h"] = value(s, "/power/battery_life_h");
+    f["mean_current_ma"] = value(s, "/power/mean_current_ma");
+    f["sleep_fraction"] = value(s, "/cpu/sleep_fraction");
+    nlohmann::json isr;
+    if (s.contains("cpu") && s["cpu"].contains("isr"))
+        for (const auto& [name, e] : s["cpu"]["isr"].items())
+            if (e.contains("max_us") && e["max_us"].is_number() && (isr.is_null() || e["max_us"].get<double>() > isr.get<double>()))
+                isr = e["max_us"];
+    f["max_isr_us"] = isr;
+    f["fifo_accel_overflows"] = value(s, "/fifo/accel/overflows");
+    const auto* fill = at(s, "/fifo/accel/max_fill");
+    f["fifo_accel_margin"] = fill ? nlohmann::json(kAccelFifoSamples - fill->get<int>()) : nlohmann::json();
+    f["fifo_gyro_overflows"] = value(s, "/fifo/gyro/overflows");
+    const auto* bytes = at(s, "/fifo/gyro/max_fill_bytes");
+    f["fifo_gyro_margin_bytes"] = bytes ? nlohmann::json(kGyroFifoBytes - bytes->get<int>()) : nlohmann::json();
+    f["lost_ticks"] = value(s, "/pc/lost/ticks");
+    f["flash_hazards"] = value(s, "/flash/hazard_count");
+    f["flash_page_programs"] = value(s, "/flash/page_programs");
+    f["samples_clipped_accel"] = value(s, "/pc/samples_clipped/accel");
+    f["samples_clipped_gyro"] = value(s, "/pc/samples_clipped/gyro");
+    f["inclination_rmse_deg"] = value(s, "/orientation/inclination_rmse_deg");
+    f["fall_peak_true_g"] = peak_g(run_dir + "/truth_accel.csv");
+    f["fall_peak_seen_g"] = peak_g(run_dir + "/imu.csv");
+    f["findings_errors"] = value(s, "/findings/errors");
+    return f;
+}
+
+}  // namespace emu::cli

@@ -34,7 +34,7 @@ std::string slurp(const fs::path& p) {
     return ss.str();
 }
 
-Out emu(const std::string& args, const std::string& env = "") {
+Out run_emu(const std::string& args, const std::string& env = "") {
     const fs::path o = scratch() / "stdout.txt", e = scratch() / "stderr.txt";
     const int status = std::system((env + " " + std::string(EMU_BINARY) + " " + args + " > " + o.string() + " 2> " + e.string()).c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(o), slurp(e)};
@@ -75,7 +75,7 @@ std::size_t points_done(const fs::path& out) {
 }  // namespace
 
 TEST_CASE("sweep: -j 1, -j 2, shards merged and a killed-then-resumed run give the same sweep.csv") {
-    static const Out serial = emu(sweep("j1", "-j 1"));  // once: doctest runs this body again for each SUBCASE
+    static const Out serial = run_emu(sweep("j1", "-j 1"));  // once: doctest runs this body again for each SUBCASE
     CAPTURE(serial.out);
     CAPTURE(serial.err);
     CHECK(serial.exit_code == 1);  // six error rows
@@ -101,7 +101,7 @@ TEST_CASE("sweep: -j 1, -j 2, shards merged and a killed-then-resumed run give t
         if (e.path().filename() != ".partial") CHECK_FALSE(fs::exists(e.path() / "flash.bin"));
 
     SUBCASE("-j 2") {
-        const Out p = emu(sweep("j2", "-j 2"));
+        const Out p = run_emu(sweep("j2", "-j 2"));
         CHECK(p.exit_code == 1);
         // The same lines, in the same order, but for the folder and -j named.
         CHECK(replace_all(replace_all(p.out, (scratch() / "j2").string(), (scratch() / "j1").string()), "(-j 2)", "(-j 1)") ==
@@ -109,23 +109,23 @@ TEST_CASE("sweep: -j 1, -j 2, shards merged and a killed-then-resumed run give t
         CHECK(slurp(scratch() / "j2" / "sweep.csv") == csv);
         CHECK(slurp(scratch() / "j2" / "sweep.json") == json);
         // Run again: every point is skipped, the results are the same.
-        const Out again = emu(sweep("j2", "-j 2"));
+        const Out again = run_emu(sweep("j2", "-j 2"));
         CHECK(again.out.find("18 already done (skipped), 6 refused by the scenario loader, 0 to run") != std::string::npos);
         CHECK(slurp(scratch() / "j2" / "sweep.csv") == csv);
     }
     SUBCASE("two shards, each in its own folder, merged") {
-        const Out a = emu(sweep("s1", "-j 2 --shard 1/2"));
-        const Out b = emu(sweep("s2", "-j 2 --shard 2/2"));
+        const Out a = run_emu(sweep("s1", "-j 2 --shard 1/2"));
+        const Out b = run_emu(sweep("s2", "-j 2 --shard 2/2"));
         CAPTURE(a.out);
         CHECK(a.out.find("24 points, 12 in shard 1/2;") != std::string::npos);
         CHECK_FALSE(fs::exists(scratch() / "s1" / "sweep.csv"));  // a shard writes no sweep.csv
         CHECK(points_done(scratch() / "s1") + points_done(scratch() / "s2") == 18);
         // Merged into a folder of its own: the points missing from one shard are a missing row.
-        const Out half = emu("sweep merge " + sweep_file().string() + " --out " + (scratch() / "half").string() + " --from " +
+        const Out half = run_emu("sweep merge " + sweep_file().string() + " --out " + (scratch() / "half").string() + " --from " +
                              (scratch() / "s1").string() + " --no-plots");
         CHECK(half.exit_code == 1);
         CHECK(slurp(scratch() / "half" / "sweep.csv").find(",missing,not run: no ") != std::string::npos);
-        const Out m = emu("sweep merge " + sweep_file().string() + " --out " + (scratch() / "half").string() + " --from " +
+        const Out m = run_emu("sweep merge " + sweep_file().string() + " --out " + (scratch() / "half").string() + " --from " +
                           (scratch() / "s2").string());
         CAPTURE(m.err);
         CHECK(m.exit_code == 1);
@@ -134,23 +134,24 @@ TEST_CASE("sweep: -j 1, -j 2, shards merged and a killed-then-resumed run give t
         CHECK(slurp(scratch() / "half" / "sweep.json") == json);
     }
     SUBCASE("two shards sharing one folder (a cluster file system), merged there; --shard env from Slurm's variables") {
-        const Out a = emu(sweep("shared", "-j 1 --shard env"), "SLURM_ARRAY_TASK_ID=3 SLURM_ARRAY_TASK_MIN=2 SLURM_ARRAY_TASK_COUNT=2");
+        const Out a = run_emu(sweep("shared", "-j 1 --shard env"), "SLURM_ARRAY_TASK_ID=3 SLURM_ARRAY_TASK_MIN=2 SLURM_ARRAY_TASK_COUNT=2");
         CHECK(a.out.find("12 in shard 2/2") != std::string::npos);
-        const Out b = emu(sweep("shared", "-j 1 --shard env --shard-count 2"), "JOB_COMPLETION_INDEX=0");
+        const Out b = run_emu(sweep("shared", "-j 1 --shard env --shard-count 2"), "JOB_COMPLETION_INDEX=0");
         CHECK(b.out.find("12 in shard 1/2") != std::string::npos);
-        const Out m = emu("sweep merge " + sweep_file().string() + " --out " + (scratch() / "shared").string());
+        const Out m = run_emu("sweep merge " + sweep_file().string() + " --out " + (scratch() / "shared").string());
         CHECK(m.exit_code == 1);
         CHECK(slurp(scratch() / "shared" / "sweep.csv") == csv);
         CHECK(slurp(scratch() / "shared" / "sweep.json") == json);
     }
     SUBCASE("killed part way, then run again: skips what was done, ends with the same results") {
-        const fs::path out = scratch() / "killed";
+        // Every path before fork(): the scratch folder is named by the pid.
+        const fs::path out = scratch() / "killed", err = scratch() / "killed.stderr", file = sweep_file();
         const pid_t pid = fork();
         REQUIRE(pid >= 0);
         if (pid == 0) {
             freopen("/dev/null", "w", stdout);
-            freopen((scratch() / "killed.stderr").c_str(), "w", stderr);
-            execl(EMU_BINARY, EMU_BINARY, "sweep", sweep_file().c_str(), "--out", out.c_str(), "-j", "1", "--no-plots", nullptr);
+            freopen(err.c_str(), "w", stderr);
+            execl(EMU_BINARY, EMU_BINARY, "sweep", file.c_str(), "--out", out.c_str(), "-j", "1", "--no-plots", nullptr);
             _exit(127);
         }
         const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -163,11 +164,11 @@ TEST_CASE("sweep: -j 1, -j 2, shards merged and a killed-then-resumed run give t
         CAPTURE(done);
         REQUIRE(WIFEXITED(status));
         CHECK(WEXITSTATUS(status) == 130);
-        CHECK(slurp(scratch() / "killed.stderr").find("interrupted: ") != std::string::npos);
+        CHECK(slurp(err).find("interrupted: ") != std::string::npos);
         CHECK(done >= 3);
         CHECK(done < 18);
         CHECK(fs::is_empty(out / "points" / ".partial"));  // no half-written point left
-        const Out resumed = emu(sweep("killed", "-j 2"));
+        const Out resumed = run_emu(sweep("killed", "-j 2"));
         CHECK(resumed.out.find(std::to_string(done) + " already done (skipped), 6 refused by the scenario loader, " +
                                std::to_string(18 - done) + " to run") != std::string::npos);
         CHECK(slurp(out / "sweep.csv") == csv);
@@ -176,7 +177,7 @@ TEST_CASE("sweep: -j 1, -j 2, shards merged and a killed-then-resumed run give t
 }
 
 TEST_CASE("sweep: --list, bad sweep files and bad options are refused with exit 2") {
-    const Out list = emu(sweep("list", "--list --shard 1/4"));
+    const Out list = run_emu(sweep("list", "--list --shard 1/4"));
     CHECK(list.exit_code == 0);
     CHECK(std::count(list.out.begin(), list.out.end(), '\n') == 24);
     CHECK(list.out.find("0 ") == 0);
@@ -188,20 +189,20 @@ TEST_CASE("sweep: --list, bad sweep files and bad options are refused with exit 
 
     const fs::path bad = scratch() / "bad.yaml";
     std::ofstream(bad) << "scenario: nowhere.yaml\naxes: [{key: seed, values: [1]}]\n";
-    const Out r = emu("sweep " + bad.string());
+    const Out r = run_emu("sweep " + bad.string());
     CHECK(r.exit_code == 2);
     CHECK(r.err.find("nowhere.yaml") != std::string::npos);
-    CHECK(emu(sweep("x", "--shard 3/2")).err.find("expected K/N with 1 <= K <= N") != std::string::npos);
-    CHECK(emu(sweep("x", "--shard env")).err.find("none of EMU_SHARD, SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX") !=
+    CHECK(run_emu(sweep("x", "--shard 3/2")).err.find("expected K/N with 1 <= K <= N") != std::string::npos);
+    CHECK(run_emu(sweep("x", "--shard env")).err.find("none of EMU_SHARD, SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX") !=
           std::string::npos);
-    CHECK(emu(sweep("x", "--shard env"), "JOB_COMPLETION_INDEX=1").err.find("--shard-count N or EMU_SHARD_COUNT") !=
+    CHECK(run_emu(sweep("x", "--shard env"), "JOB_COMPLETION_INDEX=1").err.find("--shard-count N or EMU_SHARD_COUNT") !=
           std::string::npos);
-    CHECK(emu(sweep("x", "--tasks 3")).exit_code == 2);  // --tasks only with --emit
+    CHECK(run_emu(sweep("x", "--tasks 3")).exit_code == 2);  // --tasks only with --emit
     CHECK_FALSE(fs::exists(scratch() / "x"));
 }
 
 TEST_CASE("sweep: --emit slurm writes a job-array script with the shard and merge commands") {
-    const Out r = emu(sweep("slurm", "--emit slurm --tasks 4 --cpus 2"));
+    const Out r = run_emu(sweep("slurm", "--emit slurm --tasks 4 --cpus 2"));
     CHECK(r.exit_code == 0);
     CHECK(r.out.rfind("#!/bin/bash\n", 0) == 0);
     CHECK(r.out.find("#SBATCH --array=1-4\n") != std::string::npos);

@@ -1,7 +1,7 @@
 # How far can the accelerometer's clock run fast or slow before the logger loses data? A grid:
-# 9 clock errors x 2 seeds of walk.yaml, 10 s each (emu sweep sweeps/clock_drift.yaml; docs/sweeps.md).
+# 9 clock errors x 2 seeds of walk.yaml (its full minute) (emu sweep sweeps/clock_drift.yaml; docs/sweeps.md).
 scenario: ../scenarios/walk.yaml
-set: {duration_s: 10}
+set: {duration_s: 60}
 axes:
   - {key: device.accel.clock_ppm, range: [-100000, 300000], steps: 9}
   - {key: seed, values: [1, 2]}

@@ -97,9 +97,12 @@ array=${{array%%;*}}
 echo "emu sweep: submitted array job $array ({tasks} tasks)"
 wait_flag=()
 if [ "${{EMU_SWEEP_WAIT:-0}}" = 1 ]; then wait_flag=(--wait); fi
-sbatch "${{wait_flag[@]}}" --parsable --job-name=emu-sweep-merge --dependency=afterany:"$array" \
+rc=0
+merge=$(sbatch "${{wait_flag[@]}}" --parsable --job-name=emu-sweep-merge --dependency=afterany:"$array" \
   --output={out_abs_q}/slurm/merge.out --chdir={cwd_q} \
-  --wrap="$(printf '%q ' "$EMU" sweep merge "$SWEEP" --out "$OUT")"
+  --wrap="$(printf '%q ' "$EMU" sweep merge "$SWEEP" --out "$OUT")") || rc=$?
+echo "emu sweep: merge job ${{merge%%;*}} runs after it: $OUT/sweep.csv, logs in {out_abs}/slurm/"
+exit "$rc"
 )SH",
         fmt::arg("sweep", sweep), fmt::arg("tasks", tasks), fmt::arg("cpus", cpus), fmt::arg("emu", emu), fmt::arg("file", file),
         fmt::arg("out", out), fmt::arg("out_abs", out_abs), fmt::arg("cwd", cwd), fmt::arg("emu_q", sh_quote(emu)), fmt::arg("file_q", sh_quote(file)),

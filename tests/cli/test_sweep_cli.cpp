@@ -215,3 +215,24 @@ TEST_CASE("sweep: --emit slurm writes a job-array script with the shard and merg
     std::ofstream(script) << r.out;
     CHECK(std::system(("bash -n " + script.string()).c_str()) == 0);
 }
+
+TEST_CASE("sweep: a run that fails after the loader accepted its point is an error row with its message, retried on a re-run") {
+    // A flash image of the wrong size passes the loader (a path) and stops the run (exit 2). The
+    // message has a comma: its cell is quoted.
+    const fs::path image = scratch() / "short.bin";
+    std::ofstream(image) << std::string(100, '\0');
+    const fs::path file = scratch() / "image.yaml";
+    std::ofstream(file) << "scenario: " << EMU_SOURCE_DIR << "/scenarios/walk.yaml\nset: {duration_s: 0.5}\n"
+                        << "axes: [{key: device.flash.image, values: [" << image.string() << "]}, {key: seed, values: [1, 2]}]\n";
+    const std::string cmd = "sweep " + file.string() + " --out " + (scratch() / "image").string() + " --no-plots -j 2";
+    const Out r = run_emu(cmd);
+    CHECK(r.exit_code == 1);
+    const std::string csv = slurp(scratch() / "image" / "sweep.csv");
+    CAPTURE(csv);
+    CHECK(csv.find(",1,error,\"emu run exited with 2: emu run: " + image.string() + ": a flash image is exactly 8388608 bytes") !=
+          std::string::npos);
+    CHECK(csv.find(",2,error,") != std::string::npos);
+    const Out again = run_emu(cmd);
+    CHECK(again.out.find("0 already done (skipped), 0 refused by the scenario loader, 2 to run") != std::string::npos);
+    CHECK(slurp(scratch() / "image" / "sweep.csv") == csv);
+}

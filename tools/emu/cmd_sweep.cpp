@@ -354,7 +354,7 @@ HostCommand add_sweep_command(CLI::App& app) {
     auto* sub = app.add_subcommand("sweep", "Run a scenario over a grid or random sample of key values; sweep.csv and plots.");
     sub->add_option("sweep", o->sweep, "Sweep file (YAML): the base scenario and the axes (docs/sweeps.md)");
     sub->add_option("--out,-o", o->out, "Output folder (default: the file's out:, else out/sweep-<file name>)");
-    sub->add_option("-j,--jobs", o->jobs,
+    auto* jobs = sub->add_option("-j,--jobs", o->jobs,
                     "Points run at once, each its own emu run process (default: every core, here " + std::to_string(o->jobs) +
                         "); the results are the same for any -j")
         ->check(CLI::Range(1u, 4096u));
@@ -365,10 +365,10 @@ HostCommand add_sweep_command(CLI::App& app) {
     sub->add_option("--shard-count", o->shard_count, "With --shard env and JOB_COMPLETION_INDEX: how many shards")
         ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}))
         ->needs(shard);
-    sub->add_flag("--list", o->list, "Print the points (index, hash, --set values, refusals) and run nothing");
-    sub->add_flag("--keep-outputs", o->keep_outputs,
+    auto* list = sub->add_flag("--list", o->list, "Print the points (index, hash, --set values, refusals) and run nothing");
+    auto* keep = sub->add_flag("--keep-outputs", o->keep_outputs,
                   "Keep every output of each run in its folder (default: summary.json, point.json, stderr.txt)");
-    sub->add_flag("--no-plots", o->no_plots, "Do not draw OUT/plots/*.png (gnuplot)");
+    auto* no_plots = sub->add_flag("--no-plots", o->no_plots, "Do not draw OUT/plots/*.png (gnuplot)");
     auto* emit = sub->add_option("--emit", o->emit, "Print a Slurm job-array script for this sweep instead of running it: "
                                        "`bash` it to submit the array and a merge job after it (sbatch)")
         ->check(CLI::IsMember({"slurm"}));
@@ -378,6 +378,13 @@ HostCommand add_sweep_command(CLI::App& app) {
     sub->add_option("--cpus", o->cpus, "With --emit slurm: CPUs per task (its -j), default 1")
         ->check(CLI::Range(1u, 4096u))
         ->needs(emit);
+    // Options that would do nothing together are refused (an option without effect is a bug).
+    for (auto* x : {jobs, keep, no_plots}) {
+        list->excludes(x);
+        emit->excludes(x);
+    }
+    emit->excludes(shard);
+    emit->excludes(list);
     sub->footer(kFooter);
 
     auto* merge = sub->add_subcommand("merge", "Join the points of shards (--shard) into OUT/sweep.csv, sweep.json and plots.");

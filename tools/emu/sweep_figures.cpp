@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
 
-#include "tools/host/csv.hpp"
 
 namespace emu::cli {
 
@@ -26,14 +27,34 @@ nlohmann::json value(const nlohmann::json& j, const char* pointer) {
 }
 
 // The largest |a| (specific force, g) in a CSV with ax_g, ay_g, az_g columns; null without one.
+// Read line by line: an 8-hour night's truth_accel.csv is hundreds of MB.
 nlohmann::json peak_g(const std::string& path) {
-    if (!std::filesystem::exists(path)) return nullptr;
-    const host::CsvTable t = host::read_csv(path);
-    if (!t.has("ax_g") || !t.has("ay_g") || !t.has("az_g") || t.rows.empty()) return nullptr;
-    const std::size_t x = t.column("ax_g"), y = t.column("ay_g"), z = t.column("az_g");
-    double peak = 0;
-    for (const auto& r : t.rows) peak = std::max(peak, std::sqrt(r[x] * r[x] + r[y] * r[y] + r[z] * r[z]));
-    return peak;
+    std::ifstream f(path);
+    std::string line;
+    if (!f || !std::getline(f, line)) return nullptr;
+    std::vector<std::string> names;
+    for (std::size_t from = 0;;) {
+        const std::size_t comma = line.find(',', from);
+        names.push_back(line.substr(from, comma == std::string::npos ? std::string::npos : comma - from));
+        if (comma == std::string::npos) break;
+        from = comma + 1;
+    }
+    const auto col = [&](const char* n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
+    const std::ptrdiff_t x = col("ax_g"), y = col("ay_g"), z = col("az_g"), n = static_cast<std::ptrdiff_t>(names.size());
+    if (x == n || y == n || z == n) return nullptr;
+    double peak = -1;
+    std::vector<double> v(names.size());
+    while (std::getline(f, line)) {
+        const char* p = line.c_str();
+        for (std::size_t i = 0; i < v.size(); ++i) {
+            char* end = nullptr;
+            v[i] = std::strtod(p, &end);
+            if (end == p) throw std::runtime_error(path + ": not a number in column " + names[i]);
+            p = *end == ',' ? end + 1 : end;
+        }
+        peak = std::max(peak, std::sqrt(v[x] * v[x] + v[y] * v[y] + v[z] * v[z]));
+    }
+    return peak < 0 ? nlohmann::json() : nlohmann::json(peak);
 }
 
 }  // namespace

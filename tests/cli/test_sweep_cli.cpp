@@ -15,6 +15,8 @@
 #include <string>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "support/scratch.hpp"
 
 namespace fs = std::filesystem;
@@ -93,6 +95,21 @@ TEST_CASE("sweep: -j 1, -j 2, shards merged and a killed-then-resumed run give t
     // The others ran and have their figures (walk: the IMU board, so a battery life).
     CHECK(csv.find(",0,1,1,ok,,") != std::string::npos);
     CHECK(json.find("\"battery_life_h\": 20.") != std::string::npos);
+    {  // Every figure of a walk on the IMU board, with values a walk has.
+        const auto j = nlohmann::json::parse(json);
+        const auto& p0 = j["points"][0];
+        CHECK(p0["values"]["device.accel.clock_ppm"] == "0");
+        const auto& f = p0["figures"];
+        CHECK(f.size() == 17);
+        for (const auto& [name, v] : f.items()) CHECK_MESSAGE(v.is_number(), name);
+        CHECK(f["fifo_accel_margin"].get<int>() > 0);
+        CHECK(f["fifo_accel_margin"].get<int>() < 32);
+        CHECK(f["flash_page_programs"].get<int>() > 0);
+        CHECK(f["max_isr_us"].get<double>() > 1000);  // the Timer1 tick's ISR
+        CHECK(f["fall_peak_true_g"].get<double>() > 0.99);  // the walk's first 2 s: standing, gravity
+        CHECK(f["fall_peak_seen_g"].get<double>() > 0.9);
+        CHECK(f["sleep_fraction"].get<double>() > 0.5);
+    }
     CHECK(fs::exists(scratch() / "j1" / "plots" / "battery_life_h.png"));
     CHECK(fs::exists(scratch() / "j1" / "plots" / "gnuplot" / "sweep.gp"));
     CHECK(points_done(scratch() / "j1") == 18);

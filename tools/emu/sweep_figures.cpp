@@ -43,7 +43,8 @@ nlohmann::json peak_g(const std::string& path) {
     const std::ptrdiff_t x = col("ax_g"), y = col("ay_g"), z = col("az_g"), n = static_cast<std::ptrdiff_t>(names.size());
     if (x == n || y == n || z == n) return nullptr;
     double peak = -1;
-    std::vector<double> v(names.size());
+    // Only the columns up to the last of the three are parsed (truth.csv has 20).
+    std::vector<double> v(static_cast<std::size_t>(std::max({x, y, z})) + 1);
     while (std::getline(f, line)) {
         const char* p = line.c_str();
         for (std::size_t i = 0; i < v.size(); ++i) {
@@ -75,7 +76,7 @@ const std::vector<SweepFigure>& sweep_figures() {
         {"samples_clipped_accel", "accelerometer samples at full scale (pc.samples_clipped.accel)"},
         {"samples_clipped_gyro", "gyro samples at full scale (pc.samples_clipped.gyro)"},
         {"inclination_rmse_deg", "fused inclination error against truth, RMS, deg (orientation.inclination_rmse_deg)"},
-        {"fall_peak_true_g", "largest true |a| at the sensor, g (truth_accel.csv): a fall's impact"},
+        {"fall_peak_true_g", "largest true |a| at the sensor, g (truth.csv, truth_accel.csv): a fall's impact"},
         {"fall_peak_seen_g", "largest |a| the PC decoded, g (imu.csv): the impact as the logger saw it"},
         {"findings_errors", "error findings of the run (findings.errors)"},
     };
@@ -111,7 +112,12 @@ nlohmann::ordered_json extract_figures(const nlohmann::json& s, const std::strin
     f["samples_clipped_accel"] = value(s, "/pc/samples_clipped/accel");
     f["samples_clipped_gyro"] = value(s, "/pc/samples_clipped/gyro");
     f["inclination_rmse_deg"] = value(s, "/orientation/inclination_rmse_deg");
-    f["fall_peak_true_g"] = peak_g(run_dir + "/truth_accel.csv");
+    // truth.csv covers the whole run at 100 Hz; truth_accel.csv is at the accelerometer's own
+    // sample instants but only from its last configuration on (docs/scenarios.md): the larger.
+    nlohmann::json truth = peak_g(run_dir + "/truth.csv");
+    const nlohmann::json at_samples = peak_g(run_dir + "/truth_accel.csv");
+    if (at_samples.is_number() && (truth.is_null() || at_samples.get<double>() > truth.get<double>())) truth = at_samples;
+    f["fall_peak_true_g"] = truth;
     f["fall_peak_seen_g"] = peak_g(run_dir + "/imu.csv");
     f["findings_errors"] = value(s, "/findings/errors");
     return f;

@@ -1,5 +1,5 @@
 // The figures `emu sweep` puts in sweep.csv for each point, taken from the run's summary.json
-// (and, for the fall peaks, its truth_accel.csv and imu.csv) as soon as the run ends: the
+// (and, for the fall peaks, its truth.csv, truth_accel.csv and imu.csv) as soon as the run ends: the
 // point's folder keeps them in point.json, so a merge needs nothing else. docs/sweeps.md lists
 // them with their units.
 #pragma once

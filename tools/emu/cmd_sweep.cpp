@@ -214,6 +214,7 @@ int run_points(const Options& o, const SweepSpec& spec, const std::vector<Resolv
     };
     catch_stop_signals();
     const bool finished = host::run_pool(todo.size(), o.jobs, make, done, [] { return g_stop != 0; });
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, SIG_DFL);  // no child left to stop
     if (!finished) {
         std::error_code ec;
         for (std::size_t i = reported; i < todo.size(); ++i) fs::remove_all(partial(i), ec);

@@ -25,6 +25,7 @@ if ! command -v slurmctld >/dev/null || ! command -v slurmd >/dev/null || ! comm
     printf '#!/bin/sh\nexit 101\n' > /usr/sbin/policy-rc.d && chmod +x /usr/sbin/policy-rc.d
     made_policy=1
   fi
+  apt-get update -qq || true  # a fresh machine may have no package lists yet
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends slurm-wlm munge >/dev/null || {
     [ "$made_policy" = 1 ] && rm -f /usr/sbin/policy-rc.d; echo "slurm-test: apt-get install failed" >&2; exit 2; }
   [ "$made_policy" = 1 ] && rm -f /usr/sbin/policy-rc.d
@@ -126,7 +127,9 @@ YAML
 cd "$D"
 "$EMU" sweep sweeps/slurm.yaml --out serial -j 1 --no-plots >/dev/null || [ $? = 1 ]  # 1: the error rows
 "$EMU" sweep sweeps/slurm.yaml --emit slurm --tasks 4 --cpus 1 > sweep.sbatch
-EMU_SWEEP_WAIT=1 bash sweep.sbatch || [ $? = 1 ]  # the merge job's exit code: 1 for the error rows
+# The merge job's exit code: 1 for the error rows. A job that never runs would wait forever:
+# 240 s is far past the seconds this takes.
+EMU_SWEEP_WAIT=1 timeout 240 bash sweep.sbatch || [ $? = 1 ]
 squeue -h | grep . && { echo "slurm-test: jobs still queued" >&2; exit 1; }
 for k in 1 2 3 4; do
   grep -q "shard $k/4 done" out/slurm/shard-$k.out || { echo "slurm-test: array task $k did not run its shard" >&2; exit 1; }

@@ -70,7 +70,17 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
 }
 
 // A run's stderr as one line for sweep.csv: its last lines (where emu says what went wrong).
-std::string error_text(std::string err, const std::string& partial, const std::string& final_dir) {
+std::string error_text(const std::string& raw, const std::string& partial, const std::string& final_dir) {
+    // Under ASan (the asan preset) an emu process may print, once, three lines about SystemC's
+    // coroutine stacks with its PID in them (docs/testing.md): not emu's message, and a PID
+    // would make the row differ from run to run.
+    std::istringstream in(raw);
+    std::string err, line;
+    while (std::getline(in, line))
+        if (line.find("WARNING: ASan is ignoring requested __asan_handle_no_return") == std::string::npos &&
+            line != "False positive error reports may follow" &&
+            line != "For details see https://github.com/google/sanitizers/issues/189")
+            err += line + "\n";
     err = replace_all(err, partial, final_dir);  // no machine- or process-specific path in a row
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     if (err.size() > 600) err = "..." + err.substr(err.size() - 600);

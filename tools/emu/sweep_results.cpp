@@ -174,12 +174,13 @@ std::vector<std::string> write_plots(const SweepSpec& spec, const std::vector<Sw
         for (std::size_t k = 0; k < n_axes; ++k) {
             gp += fmt::format("set xlabel {} noenhanced\nset ylabel {} noenhanced\n", gp_string(spec.axes[k].key), gp_string(name));
             if (categories[k].empty()) {
-                gp += "set xtics autofreq\nset offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n";
+                // Rotated: a clock error's six-digit tics would run into each other.
+                gp += "set xtics autofreq rotate by -30\nset offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n";
             } else {
                 std::string tics;
                 for (std::size_t c = 0; c < categories[k].size(); ++c)
                     tics += fmt::format("{}{} {}", c ? ", " : "", gp_string(categories[k][c]), c);
-                gp += fmt::format("set xtics ({})\nset offsets 0.5, 0.5, graph 0.05, graph 0.05\n", tics);
+                gp += fmt::format("set xtics ({}) rotate by -30\nset offsets 0.5, 0.5, graph 0.05, graph 0.05\n", tics);
             }
             gp += fmt::format("plot 'sweep.dat' using {}:{} with points pt 7 ps 1.2 notitle\n", k + 1, n_axes + f + 1);
         }

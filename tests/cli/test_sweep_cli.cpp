@@ -253,3 +253,18 @@ TEST_CASE("sweep: a run that fails after the loader accepted its point is an err
     CHECK(again.out.find("0 already done (skipped), 0 refused by the scenario loader, 2 to run") != std::string::npos);
     CHECK(slurp(scratch() / "image" / "sweep.csv") == csv);
 }
+
+TEST_CASE("sweep: the shipped example sweeps (sweeps/*.yaml, docs/sweeps.md) load, and every point is accepted") {
+    std::size_t files = 0;
+    for (const auto& e : fs::directory_iterator(fs::path(EMU_SOURCE_DIR) / "sweeps")) {
+        if (e.path().extension() != ".yaml") continue;
+        ++files;
+        const Out r = run_emu("sweep " + e.path().string() + " --list");
+        CAPTURE(e.path());
+        CAPTURE(r.err);
+        CHECK(r.exit_code == 0);
+        CHECK(r.out.find("REFUSED") == std::string::npos);
+        CHECK(std::count(r.out.begin(), r.out.end(), '\n') >= 16);
+    }
+    CHECK(files >= 2);
+}

@@ -335,26 +335,28 @@ int run_merge(const Options& o) {
 }
 
 constexpr const char* kFooter =
-    "A sweep file (YAML; docs/sweeps.md):\n"
+    "A sweep file (YAML; docs/sweeps.md), like sweeps/clock_drift.yaml:\n"
     "  scenario: ../scenarios/walk.yaml      # the base scenario, relative to this file\n"
-    "  set: {duration_s: 2}                  # fixed overrides (optional)\n"
+    "  set: {duration_s: 60}                 # fixed overrides (optional)\n"
     "  axes:                                 # a full grid: every combination, first axis slowest\n"
-    "    - {key: device.accel.odr_hz, values: [50, 100, 200]}\n"
-    "    - {key: seed, range: [1, 4], steps: 4}\n"
+    "    - {key: device.accel.clock_ppm, range: [-100000, 300000], steps: 9}\n"
+    "    - {key: seed, values: [1, 2]}\n"
     "  # random: {samples: 20, seed: 1}      # instead: 20 seeded random points; range: [lo, hi] is\n"
     "  #                                       drawn uniformly (int: true for whole numbers), values: picked\n"
-    "  figures: [battery_life_h, max_isr_us] # optional: the columns wanted (default: all)\n"
-    "  out: ../out/sweep-odr                 # optional, relative to this file (default out/sweep-<name>)\n"
+    "  figures: [fifo_accel_margin, max_isr_us] # optional: the columns wanted (default: all)\n"
+    "  out: ../out/clock                     # optional, relative to this file (default out/sweep-<name>)\n"
     "Each point runs as `emu run SCENARIO --set KEY=VALUE...` into OUT/points/<hash>/ (the hash of the\n"
     "resolved scenario, firmware and emu binary); a point already there is skipped, so a re-run resumes.\n"
     "OUT/sweep.csv: index, hash, the axes, status (ok, fail = ran but a check failed, error, missing),\n"
-    "error, then the figures (empty where a run has none); the same bytes for any -j and for shards merged.\n"
+    "error, then the figures (empty where a run has none); the same bytes for any -j and for shards merged.\n";
+
+constexpr const char* kExamples =
     "Examples:\n"
-    "  emu sweep sweeps/odr.yaml -j 2                  run it (then again: skips what is done)\n"
-    "  emu sweep sweeps/odr.yaml --list                the points, their hashes and --set values\n"
-    "  emu sweep sweeps/odr.yaml --shard 2/4           shard 2 of 4 (on one of four machines)\n"
-    "  emu sweep merge sweeps/odr.yaml --from a/ --from b/   join shards into sweep.csv\n"
-    "  emu sweep sweeps/odr.yaml --emit slurm --tasks 8 > odr.sbatch && bash odr.sbatch\n"
+    "  emu sweep sweeps/clock_drift.yaml -j 2          run it (then again: skips what is done)\n"
+    "  emu sweep sweeps/clock_drift.yaml --list        the points, their hashes and --set values\n"
+    "  emu sweep sweeps/clock_drift.yaml --shard 2/4   shard 2 of 4 (on one of four machines)\n"
+    "  emu sweep merge sweeps/clock_drift.yaml --from a/ --from b/   join shards into sweep.csv\n"
+    "  emu sweep sweeps/clock_drift.yaml --emit slurm --tasks 8 > clock.sbatch && bash clock.sbatch\n"
     "Exit codes: 0 every point ran, 1 a point is an error or missing, 2 bad input, 130 interrupted.";
 
 }  // namespace
@@ -396,7 +398,9 @@ HostCommand add_sweep_command(CLI::App& app) {
     }
     emit->excludes(shard);
     emit->excludes(list);
-    sub->footer(kFooter);
+    std::string figures = "Figures (sweep.csv columns, figures: names):\n";
+    for (const auto& f : sweep_figures()) figures += fmt::format("  {:<24}{}\n", f.name, f.what);
+    sub->footer(std::string(kFooter) + figures + kExamples);
 
     auto* merge = sub->add_subcommand("merge", "Join the points of shards (--shard) into OUT/sweep.csv, sweep.json and plots.");
     merge->add_option("sweep", o->sweep, "The sweep file the shards ran")->required();
@@ -404,7 +408,7 @@ HostCommand add_sweep_command(CLI::App& app) {
     merge->add_option("--from", o->from, "Also take points from this folder (a shard's --out copied from another machine); "
                                          "repeatable");
     merge->add_flag("--no-plots", o->no_plots, "Do not draw OUT/plots/*.png");
-    merge->footer("Example: emu sweep merge sweeps/odr.yaml --from shard1/ --from shard2/ --out out/odr\n"
+    merge->footer("Example: emu sweep merge sweeps/clock_drift.yaml --from shard1/ --from shard2/ --out out/clock\n"
                   "A point no folder has is a `missing` row (exit 1); sweep.csv is byte for byte what one machine writes.");
     return {sub, [o, merge] { return *merge ? run_merge(*o) : run_sweep(*o); }};
 }

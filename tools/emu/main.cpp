@@ -37,7 +37,7 @@ constexpr const char* kDescription =
     "  emu run scenarios/walk.yaml --set device.preset=ideal --set duration_s=10\n"
     "                                               change any scenario key\n"
     "  emu run scenarios/fall_forward.yaml           other scenarios: ls scenarios/\n"
-    "  emu sweep sweeps/odr.yaml -j 2                 run a scenario over a grid of key values\n"
+    "  emu sweep sweeps/clock_drift.yaml -j 2         run a scenario over a grid of key values\n"
     "                                               (sweep.csv and plots; docs/sweeps.md)\n";
 
 // Every file `emu run` may write into --out.

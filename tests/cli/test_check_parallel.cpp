@@ -102,3 +102,46 @@ TEST_CASE("check: -j 0 is bad input") {
     CHECK(r.exit_code == 2);
     CHECK(r.err.find("--jobs: Value 0 not in range 1 to 4096") != std::string::npos);
 }
+
+// --junit: a testsuite per scenario, a testcase per check, failures with value and limit, an
+// <error> for a scenario that did not run; well-formed (Python's XML parser reads it) and the
+// same bytes for -j 1 and -j 2.
+TEST_CASE("check: --junit writes a JUnit report of every check, the same for -j 1 and -j 2") {
+    const fs::path walk = fs::path(EMU_SOURCE_DIR) / "scenarios" / "walk.yaml";
+    const fs::path tight = scenario("junit/tight.yaml", "include: " + walk.string() + "\nexpect:\n  max_isr_us: 1\n");
+    const fs::path bad = scenario("junit/bad.yaml", "name: bad\nduration_s: 1\n");  // no firmware: key
+    const std::string args = (fs::path(EMU_SOURCE_DIR) / "scenarios" / "selftest.yaml").string() + " " + tight.string() + " " +
+                             bad.string() + " --set duration_s=3 --junit ";
+    const fs::path j1 = scratch() / "j1.xml", j2 = scratch() / "j2.xml";
+    const Out a = check(args + j1.string() + " -j 1");
+    const Out b = check(args + j2.string() + " -j 2");
+    CAPTURE(a.out);
+    CAPTURE(a.err);
+    CHECK(a.exit_code == 2);
+    CHECK(b.exit_code == 2);
+    const std::string x = slurp(j1);
+    CHECK(x == slurp(j2));
+    CHECK(x.find("<testsuites name=\"emu check\"") != std::string::npos);
+    CHECK(x.find("<testcase classname=\"tight\" name=\"max_isr_us\">") != std::string::npos);
+    CHECK(x.find("(limit 1)") != std::string::npos);
+    CHECK(x.find("<testcase classname=\"selftest\" name=\"max_isr_us\"/>") != std::string::npos);
+    CHECK(x.find("<error message=\"the scenario did not run\">") != std::string::npos);
+    CHECK(x.find("key &apos;firmware&apos; is missing") != std::string::npos);  // the loader's message, escaped
+    // A parser that is not ours reads it, and its counts add up.
+    const std::string py = "import sys, xml.etree.ElementTree as E\n"
+                           "r = E.parse(sys.argv[1]).getroot()\n"
+                           "cases = r.findall('./testsuite/testcase')\n"
+                           "f = sum(1 for c in cases if c.find('failure') is not None)\n"
+                           "e = sum(1 for c in cases if c.find('error') is not None)\n"
+                           "assert int(r.get('tests')) == len(cases) and int(r.get('failures')) == f and int(r.get('errors')) == e, r.attrib\n"
+                           "assert f >= 1 and e == 1 and len(r.findall('testsuite')) == 3\n";
+    std::ofstream(scratch() / "junit_check.py") << py;
+    CHECK(std::system(("/usr/bin/python3 " + (scratch() / "junit_check.py").string() + " " + j1.string()).c_str()) == 0);
+}
+
+TEST_CASE("check: --junit into a folder that does not exist is an error naming it") {
+    const Out r = check((fs::path(EMU_SOURCE_DIR) / "scenarios" / "selftest.yaml").string() +
+                        " --set duration_s=1 --junit /nonexistent-dir/report.xml");
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("--junit /nonexistent-dir/report.xml") != std::string::npos);
+}

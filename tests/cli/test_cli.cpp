@@ -366,3 +366,25 @@ TEST_CASE("cli: emu score --broad runs the shipped trials: by number, all eight 
     CHECK(bad.output.find("27_disturbed_phone_vibration_B") != std::string::npos);
     fs::remove_all(dir);
 }
+
+TEST_CASE("cli: a mistyped command, option or firmware gets a 'did you mean' and the list to choose from") {
+    auto r = run_emu("rn scenarios/walk.yaml");
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find("'rn' is not a command. Did you mean 'run'?") != std::string::npos);
+    CHECK(r.output.find("Commands: run, check") != std::string::npos);
+    r = run_emu("run " + std::string(EMU_SOURCE_DIR) + "/scenarios/walk.yaml --firmwre logger");
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find("no option --firmwre. Did you mean --firmware?") != std::string::npos);
+    r = run_emu("run " + std::string(EMU_SOURCE_DIR) + "/scenarios/walk.yaml -q --firmware loger --out " + (scratch() / "t").string());
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find("Did you mean 'logger'?") != std::string::npos);
+    CHECK(r.output.find("Modules there: ") != std::string::npos);
+    r = run_emu("run " + std::string(EMU_SOURCE_DIR) + "/scenarios/walk.yaml -q --firmware nope.so --out " + (scratch() / "t").string());
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find("emu's own modules (give the name alone):") != std::string::npos);
+    CHECK(r.output.find("selftest") != std::string::npos);
+    // Far from every command: no guess, only the list.
+    r = run_emu("xyzzy");
+    CHECK(r.output.find("Did you mean") == std::string::npos);
+    CHECK(r.output.find("'xyzzy' is not a command") != std::string::npos);
+}

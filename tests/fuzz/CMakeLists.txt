@@ -28,6 +28,7 @@ add_executable(fuzz_scenario fuzz_scenario.cpp
   ${PROJECT_SOURCE_DIR}/tools/emu/scenario_motion.cpp
   ${PROJECT_SOURCE_DIR}/tools/emu/scenario_faults.cpp
   ${PROJECT_SOURCE_DIR}/tools/emu/fault_kinds.cpp
+  ${PROJECT_SOURCE_DIR}/tools/emu/did_you_mean.cpp
   ${PROJECT_SOURCE_DIR}/tools/emu/yaml_tree.cpp
   ${PROJECT_SOURCE_DIR}/emu/sim/checks.cpp)
 # The simulator's headers (RunSpec is in emu/sim/run.hpp) but not its libraries: the loader calls

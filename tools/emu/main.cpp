@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -11,6 +12,7 @@
 #include <systemc>
 
 #include "cmd_check.hpp"
+#include "did_you_mean.hpp"
 #include "cmd_sweep.hpp"
 #include "host_commands.hpp"
 #include "scenario.hpp"
@@ -212,6 +214,37 @@ int run_command(const std::string& scenario_path, std::string out, const std::st
 
 }  // namespace
 
+// After CLI11's own message on bad usage: the command or option the user probably meant
+// (`emu rn`, `--firmwre`), since CLI11 only says what it did not expect.
+static void suggest_for_typos(CLI::App& app, int argc, char** argv) {
+    std::vector<std::string> commands;
+    for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; })) commands.push_back(sub->get_name());
+    const auto chosen = app.get_subcommands();
+    CLI::App* sub = chosen.empty() ? nullptr : chosen.front();
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (!sub && !a.empty() && a[0] != '-') {
+            const std::string hint = emu::cli::did_you_mean(a, commands);
+            std::fprintf(stderr, "emu: '%s' is not a command.%s Commands: ", a.c_str(), hint.c_str());
+            for (std::size_t k = 0; k < commands.size(); ++k) std::fprintf(stderr, "%s%s", k ? ", " : "", commands[k].c_str());
+            std::fprintf(stderr, "\n");
+            return;
+        }
+        if (a.rfind("--", 0) != 0 || a.size() < 3) continue;
+        const std::string name = a.substr(2, a.find('=') == std::string::npos ? std::string::npos : a.find('=') - 2);
+        std::vector<std::string> longs;
+        for (const CLI::App* owner : {static_cast<const CLI::App*>(&app), static_cast<const CLI::App*>(sub)}) {
+            if (!owner) continue;
+            for (const auto* opt : owner->get_options()) for (const auto& l : opt->get_lnames()) longs.push_back(l);
+        }
+        if (std::find(longs.begin(), longs.end(), name) != longs.end()) continue;
+        const std::string n = emu::cli::nearest(name, longs);
+        if (!n.empty())
+            std::fprintf(stderr, "emu%s%s: no option --%s. Did you mean --%s?\n", sub ? " " : "",
+                         sub ? sub->get_name().c_str() : "", name.c_str(), n.c_str());
+    }
+}
+
 int sc_main(int argc, char** argv) {
     CLI::App app{kDescription, "emu"};
     app.set_version_flag("--version", "emu 0.1.0");
@@ -269,6 +302,7 @@ int sc_main(int argc, char** argv) {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         const int rc = app.exit(e);
+        if (rc != 0) suggest_for_typos(app, argc, argv);
         return rc == 0 ? 0 : 2;
     }
     // Every command reports its own bad input; this is the net under them: an exception no

@@ -1,4 +1,5 @@
 #include "scenario.hpp"
+#include "did_you_mean.hpp"
 
 #include <unistd.h>
 
@@ -34,9 +35,26 @@ std::string resolve_firmware(const std::string& name, const std::string& base_di
         fs::path p(name);
         if (p.is_relative() && !base_dir.empty() && !exists_quietly(p)) p = fs::path(base_dir) / p;
         std::error_code ec;
-        if (!fs::exists(p, ec))
-            throw ScenarioError(fmt::format("firmware '{}' not found (looked at {}{})", name, p.string(),
-                                            ec ? ": " + ec.message() : std::string()));
+        if (!fs::exists(p, ec)) {
+            // A module name given with its .so (nope.so): say which modules emu has.
+            std::string known;
+            char self[4096];
+            const ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
+            if (len > 0 && p.parent_path() == fs::path(name).parent_path()) {
+                self[len] = 0;
+                std::vector<std::string> modules;
+                std::error_code ec2;
+                for (const auto& e : fs::directory_iterator(fs::path(self).parent_path() / "firmware", ec2))
+                    if (e.path().extension() == ".so") modules.push_back(e.path().stem().string());
+                std::sort(modules.begin(), modules.end());
+                for (const auto& m : modules) known += (known.empty() ? "" : ", ") + m;
+                if (!known.empty())
+                    known = fmt::format(". emu's own modules (give the name alone):{} {}",
+                                        did_you_mean(fs::path(name).stem().string(), modules), known);
+            }
+            throw ScenarioError(fmt::format("firmware '{}' not found (looked at {}{}){}", name, p.string(),
+                                            ec ? ": " + ec.message() : std::string(), known));
+        }
         if (!fs::is_regular_file(p, ec))
             throw ScenarioError(fmt::format("firmware '{}': {} is not a file; expected a module (.so) built with "
                                             "emu_add_firmware()",
@@ -54,9 +72,19 @@ std::string resolve_firmware(const std::string& name, const std::string& base_di
         const fs::path p = d / (name + ".so");
         if (exists_quietly(p)) return p.string();
     }
-    throw ScenarioError(fmt::format("firmware '{}' not found: no {}.so in {}. Build it (cmake --build --preset "
-                                    "release) or give the path of a module built with emu_add_firmware()",
-                                    name, name, dirs.empty() ? std::string("bin/firmware") : dirs[0].string()));
+    // What is there, so that a typo shows itself.
+    std::vector<std::string> modules;
+    std::error_code ec;
+    if (!dirs.empty())
+        for (const auto& e : fs::directory_iterator(dirs[0], ec))
+            if (e.path().extension() == ".so") modules.push_back(e.path().stem().string());
+    std::sort(modules.begin(), modules.end());
+    std::string list;
+    for (const auto& m : modules) list += (list.empty() ? "" : ", ") + m;
+    throw ScenarioError(fmt::format("firmware '{}' not found: no {}.so in {}.{} Modules there: {}. Build it (cmake "
+                                    "--build --preset release) or give the path of a module built with emu_add_firmware()",
+                                    name, name, dirs.empty() ? std::string("bin/firmware") : dirs[0].string(),
+                                    did_you_mean(name, modules), list.empty() ? std::string("none") : list));
 }
 
 namespace {

@@ -24,3 +24,25 @@ TEST_CASE("read_csv: columns by name, nan, and errors that name file and line") 
     CHECK_THROWS_WITH_AS(emu::host::read_csv(p), doctest::Contains(":3: column 'ax_g'"), emu::host::CsvError);
     std::remove(p.c_str());
 }
+
+// Files from spreadsheets and other tools (issue #15): a UTF-8 byte order mark, quoted headers
+// and cells, an empty cell; a ';'-separated export is refused with a message that says so (its
+// header read as one column named "t_s;ax_g;...", and "no column 'ax_g'" looked wrong).
+TEST_CASE("read_csv: a BOM and quoted headers are read, an empty cell is a missing value, ';' separators are named") {
+    const std::string p = "/tmp/emu_host_test_csv_bom.csv";
+    {
+        std::ofstream f(p, std::ios::binary);
+        f << "\xEF\xBB\xBF\"t_s\",\"ax_g\", gx_dps\r\n0,\"1.5\",2\r\n0.01,,3\r\n";
+    }
+    const auto t = emu::host::read_csv(p);
+    CHECK(t.columns == std::vector<std::string>{"t_s", "ax_g", "gx_dps"});
+    CHECK(t.values("ax_g")[0] == 1.5);
+    CHECK(std::isnan(t.values("ax_g")[1]));  // as "nan", and as the replay reader takes an empty cell
+    CHECK(t.values("gx_dps")[1] == 3.0);
+    {
+        std::ofstream f(p);
+        f << "t_s;ax_g;ay_g\n0;1,5;0\n";
+    }
+    CHECK_THROWS_WITH_AS(emu::host::read_csv(p), doctest::Contains("separated by ';', not ','"), emu::host::CsvError);
+    std::remove(p.c_str());
+}

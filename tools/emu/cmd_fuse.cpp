@@ -112,8 +112,10 @@ HostCommand add_fuse_command(CLI::App& app) {
     HostCommand c;
     c.sub = app.add_subcommand("fuse", "fuse imu.csv into orientation.csv (EKF, Madgwick, Mahony, ...)");
     c.sub->footer(kHelp);
-    c.sub->add_option("imu", o->imu, "input CSV with the imu.csv columns (sensor axes S)");
-    c.sub->add_option("--out,-o", o->out, "output orientation.csv");
+    // Required but for --list, so checked in run(): the usage line says so itself.
+    c.sub->add_option("imu", o->imu, "input CSV with the imu.csv columns (sensor axes S); REQUIRED (but with --list)")
+        ->type_name("IMU.CSV");
+    c.sub->add_option("--out,-o", o->out, "output orientation.csv; REQUIRED (but with --list)")->type_name("FILE");
     c.sub->add_option("--filter,-f", o->filter, "filter name (emu fuse --list)")->capture_default_str();
     c.sub->add_option("--param,-p", o->params, "filter parameter name=value, repeatable (emu fuse --list)");
     c.sub->add_option("--mount", o->mount, "board mount on the segment: roll,pitch,yaw in degrees (ZYX)")

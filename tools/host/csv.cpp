@@ -1,5 +1,6 @@
 #include "tools/host/csv.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -34,6 +35,18 @@ std::vector<double> CsvTable::values(const std::string& name) const {
     return v;
 }
 
+namespace {
+// A cell as spreadsheets quote it ("ax_g", " 1.5 "): the spaces around it and one pair of
+// double quotes around the rest go.
+std::string unquote(std::string c) {
+    const auto not_space = [](char ch) { return ch != ' ' && ch != '\t'; };
+    c.erase(c.begin(), std::find_if(c.begin(), c.end(), not_space));
+    c.erase(std::find_if(c.rbegin(), c.rend(), not_space).base(), c.end());
+    if (c.size() >= 2 && c.front() == '"' && c.back() == '"') c = c.substr(1, c.size() - 2);
+    return c;
+}
+}  // namespace
+
 CsvTable read_csv(const std::string& path) {
     try {
         check_input_file(path, kMaxCsvBytes, "a CSV file");
@@ -61,13 +74,21 @@ CsvTable read_csv(const std::string& path) {
         ++line_no;
         if (last && line.empty()) break;
         if (!line.empty() && line.back() == '\r') line.pop_back();
+        // A UTF-8 byte order mark (spreadsheets write one) before the header is not part of it.
+        if (t.columns.empty() && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
         if (line.empty() || line[0] == '#') continue;
         std::vector<std::string> cells;
         std::stringstream ss(line);
         std::string cell;
-        while (std::getline(ss, cell, ',')) cells.push_back(cell);
+        while (std::getline(ss, cell, ',')) cells.push_back(unquote(cell));
         if (!line.empty() && line.back() == ',') cells.emplace_back();
         if (t.columns.empty()) {
+            // One column holding separators of another kind: a ';' (or tab) separated export,
+            // whose header would otherwise read as one column named after all of them.
+            if (cells.size() == 1 && (line.find(';') != std::string::npos || line.find('\t') != std::string::npos))
+                throw CsvError(fmt::format("{}:{}: the header is separated by '{}', not ','; emu reads comma-separated "
+                                           "files with '.' decimals: export with ',' as the separator",
+                                           path, line_no, line.find(';') != std::string::npos ? ";" : "tab"));
             t.columns = cells;
             if (cells.size() > kMaxCsvColumns)
                 throw CsvError(fmt::format("{}:{}: {} columns, more than the {} any of these files has", path, line_no,
@@ -80,7 +101,9 @@ CsvTable read_csv(const std::string& path) {
         std::vector<double> row(cells.size());
         for (std::size_t i = 0; i < cells.size(); ++i) {
             const std::string& c = cells[i];
-            if (c == "nan" || c == "NaN") {
+            // An empty cell is a value not there, as "nan" (and as the replay reader takes it:
+            // models/motion/replay.cpp), not a malformed number.
+            if (c.empty() || c == "nan" || c == "NaN") {
                 row[i] = std::nan("");
                 continue;
             }

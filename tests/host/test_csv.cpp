@@ -28,7 +28,7 @@ TEST_CASE("read_csv: columns by name, nan, and errors that name file and line") 
 // Files from spreadsheets and other tools (issue #15): a UTF-8 byte order mark, quoted headers
 // and cells, an empty cell; a ';'-separated export is refused with a message that says so (its
 // header read as one column named "t_s;ax_g;...", and "no column 'ax_g'" looked wrong).
-TEST_CASE("read_csv: a BOM and quoted headers are read, an empty cell is a missing value, ';' separators are named") {
+TEST_CASE("read_csv: a BOM and quoted headers are read, an empty cell is a missing value, semicolon separators are named") {
     const std::string p = "/tmp/emu_host_test_csv_bom.csv";
     {
         std::ofstream f(p, std::ios::binary);

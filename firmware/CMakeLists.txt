@@ -39,25 +39,22 @@ emu_add_firmware(sampler_slow SOURCES sampler/sampler.c drivers/i2c2.c drivers/t
                  INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/drivers DEFINITIONS SAMPLER_TICK_PR1=16383)
 add_dependencies(emu_firmware sampler sampler_aux sampler_slow)
 
-# logger: the seed's logger (chapter 4, issue #5); formats in docs/formats.md. Variants: the
-# seed's ways (erase at start, one page program per sample), the aux jumper, and test builds.
-set(EMU_LOGGER_SOURCES app/logger.c app/flash_log.c app/log_xfer.c app/logger_event.c app/logger_wdt.c app/sensor_health.c
-    drivers/board_pps.c drivers/i2c2.c drivers/timer1.c drivers/spi1.c drivers/uart1.c
+# logger: the seed's logger (chapter 4, issue #5); formats in docs/formats.md. Its build-time
+# choices (data rates, ranges, the aux jumper, the seed's erase at start and page program per
+# sample, ...) are parameters (app/logger_params.h, `emu fw info logger`) that a scenario sets
+# (firmware: {name: logger, params: {...}}), not modules of their own. Variants below: the
+# seed's driver without fault recovery, and test builds.
+set(EMU_LOGGER_SOURCES app/logger.c app/logger_params.c app/flash_log.c app/log_xfer.c app/logger_event.c app/logger_wdt.c
+    app/sensor_health.c drivers/board_pps.c drivers/i2c2.c drivers/timer1.c drivers/spi1.c drivers/uart1.c
     drivers/sst25vf.c drivers/mma8451q.c drivers/imu3000.c)
 set(EMU_LOGGER_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/drivers ${CMAKE_CURRENT_SOURCE_DIR}/app)
 emu_add_firmware(logger SOURCES ${EMU_LOGGER_SOURCES} INCLUDE_DIRS ${EMU_LOGGER_INCLUDES})
-emu_add_firmware(logger_aux SOURCES ${EMU_LOGGER_SOURCES} INCLUDE_DIRS ${EMU_LOGGER_INCLUDES} DEFINITIONS LOGGER_ACCEL_ON_AUX=1)
-emu_add_firmware(logger_seed_erase SOURCES ${EMU_LOGGER_SOURCES} INCLUDE_DIRS ${EMU_LOGGER_INCLUDES} DEFINITIONS LOGGER_SEED_ERASE_AT_START=1)
-emu_add_firmware(logger_seed_page SOURCES ${EMU_LOGGER_SOURCES} INCLUDE_DIRS ${EMU_LOGGER_INCLUDES} DEFINITIONS LOGGER_SEED_PAGE_PER_SAMPLE=1)
-emu_add_firmware(logger_seed SOURCES ${EMU_LOGGER_SOURCES} INCLUDE_DIRS ${EMU_LOGGER_INCLUDES}
-                 DEFINITIONS LOGGER_SEED_ERASE_AT_START=1 LOGGER_SEED_PAGE_PER_SAMPLE=1 LOGGER_SEED_NO_RECOVERY=1)
 # The logger without its fault recovery (issue #13): what the seed's firmware does when a bus
 # locks up, a sensor drops out or a page fails, to compare with the default logger's recovery.
+# The seed's firmware whole: this with params {erase_at_start: true, flash_write: page_per_sample}.
 emu_add_firmware(logger_norecovery SOURCES ${EMU_LOGGER_SOURCES} INCLUDE_DIRS ${EMU_LOGGER_INCLUDES}
                  DEFINITIONS LOGGER_SEED_NO_RECOVERY=1)
 emu_add_firmware(logger_test_reset SOURCES ${EMU_LOGGER_SOURCES} INCLUDE_DIRS ${EMU_LOGGER_INCLUDES} DEFINITIONS LOGGER_TEST_RESET_AT_TICK=20)
-emu_add_firmware(logger_test_reset_seed_erase SOURCES ${EMU_LOGGER_SOURCES} INCLUDE_DIRS ${EMU_LOGGER_INCLUDES}
-                 DEFINITIONS LOGGER_TEST_RESET_AT_TICK=20 LOGGER_SEED_ERASE_AT_START=1)
 emu_add_firmware(logger_test_events SOURCES ${EMU_LOGGER_SOURCES} INCLUDE_DIRS ${EMU_LOGGER_INCLUDES}
                  DEFINITIONS LOGGER_TEST_EVENTS_AT_TICK=5 LOGGER_TEST_RESET_AT_TICK=8)
 emu_add_firmware(logger_test_small SOURCES ${EMU_LOGGER_SOURCES} INCLUDE_DIRS ${EMU_LOGGER_INCLUDES}
@@ -71,6 +68,6 @@ emu_add_firmware(logger_test_spi_mode1 SOURCES ${EMU_LOGGER_SOURCES} INCLUDE_DIR
                  DEFINITIONS SPI1_CON1_MODE=0)
 emu_add_firmware(logger_test_sa0_low SOURCES ${EMU_LOGGER_SOURCES} INCLUDE_DIRS ${EMU_LOGGER_INCLUDES}
                  DEFINITIONS MMA_ADDR=0x1Cu)
-add_dependencies(emu_firmware logger logger_aux logger_seed_erase logger_seed_page logger_seed logger_norecovery)
-add_dependencies(emu_firmware_tests logger_test_reset logger_test_events logger_test_reset_seed_erase logger_test_small logger_test_overlap
+add_dependencies(emu_firmware logger logger_norecovery)
+add_dependencies(emu_firmware_tests logger_test_reset logger_test_events logger_test_small logger_test_overlap
                  logger_test_protected logger_test_spi_mode1 logger_test_sa0_low)

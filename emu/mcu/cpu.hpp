@@ -96,6 +96,8 @@ public:
     };
     PowerTimes power_times() const;
     const FirmwareModule& firmware() const { return *fw_; }
+    // To set its parameters (FirmwareModule::set_params) before the simulation starts.
+    FirmwareModule& firmware() { return *fw_; }
 
     // The host API entry points (emu_host_api.h); public for the C trampolines.
     std::uint16_t api_read(std::uint16_t address, const void* site = nullptr);

@@ -33,6 +33,13 @@ void FirmwareModule::load() {
     *host = api_;
     handlers_.clear();
     ++loads_;
+    // Every load, as the C start-up code would initialise them in a build with these values.
+    apply_fw_params(*this, params_);
+}
+
+void FirmwareModule::set_params(FwParamValues values) {
+    params_ = std::move(values);
+    if (handle_) apply_fw_params(*this, params_);
 }
 
 void FirmwareModule::unload() {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "emu_host_api.h"
+#include "fw_params.hpp"
 
 namespace emu::mcu {
 
@@ -27,8 +28,13 @@ public:
     FirmwareModule(const FirmwareModule&) = delete;
     FirmwareModule& operator=(const FirmwareModule&) = delete;
 
-    // (Re)loads the module: fresh statics. Throws FirmwareError with what to do.
+    // (Re)loads the module: fresh statics, then the parameter values set_params gave (before
+    // main() runs). Throws FirmwareError with what to do.
     void load();
+    // The firmware parameters to set (fw_params.hpp): applied now if the module is loaded, and
+    // after every later load (a reset). Throws FirmwareError for a name or value it refuses.
+    void set_params(FwParamValues values);
+    const FwParamValues& params() const { return params_; }
     void unload();
     bool loaded() const { return handle_ != nullptr; }
 
@@ -47,6 +53,7 @@ private:
     Entry main_ = nullptr;
     std::map<std::string, Handler> handlers_;
     std::uint64_t loads_ = 0;
+    FwParamValues params_;
 };
 
 }  // namespace emu::mcu

@@ -37,10 +37,11 @@ int index_of(const double* table, int n, double v) {
 std::string firmware_hint(const std::string& key, double want, double has, const std::string& unit,
                           const std::string& writes) {
     return fmt::format("The firmware configures the part itself; the scenario key only says what it is meant to "
-                       "set. Either set {} to {} (what this firmware sets), or build a firmware variant that {} (a copy of "
-                       "its driver, e.g. firmware/drivers/, in an emu_add_firmware(NAME SOURCES ... [DEFINITIONS "
-                       "X=1]) line: docs/firmware.md) and run it with --firmware NAME. Until then this run is not "
-                       "the {} {} the scenario asks for",
+                       "set. Either set {} to {} (what this firmware sets), or make the firmware's choice a parameter "
+                       "that {} (FW_PARAM in firmware/mcu/fw_param.h, docs/firmware.md \"Firmware parameters\"; "
+                       "the logger's: `emu fw info logger`), or build a variant in an emu_add_firmware(NAME SOURCES "
+                       "...) line and run it with --firmware NAME. Until then this run is not the {} {} the scenario "
+                       "asks for",
                        key, has, writes, want, unit);
 }
 

@@ -107,6 +107,24 @@ nlohmann::ordered_json findings_json(const Diagnostics& diag) {
 
 }  // namespace
 
+namespace {
+// The module's parameters with the values the run gave them (the rest at their defaults), as a
+// scenario writes them: {"accel_bus": "mcu", "accel_odr_hz": 100, ...}.
+nlohmann::ordered_json firmware_params_json(const mcu::FirmwareModule& fw, const mcu::FwParamValues& values) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    for (const auto& p : mcu::read_fw_params(fw)) {
+        double v = p.default_value;
+        for (const auto& [name, value] : values)
+            if (name == p.name) v = value;
+        if (p.kind == mcu::FwParam::Kind::boolean) j[p.name] = v != 0;
+        else if (p.kind == mcu::FwParam::Kind::word) j[p.name] = p.text(v);
+        else if (p.kind == mcu::FwParam::Kind::integer) j[p.name] = static_cast<std::int64_t>(v);
+        else j[p.name] = v;
+    }
+    return j;
+}
+}  // namespace
+
 RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     const auto wall0 = std::chrono::steady_clock::now();
     Diagnostics diag;
@@ -121,6 +139,9 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     clock.sosc_crystal = spec.sosc_crystal;
     // Owned here, destroyed after the kernel has stopped.
     auto m = std::make_unique<mcu::Pic24fj64gb004>("mcu", diag, trace, clock, spec.firmware_path);
+    // Before main() runs (and again after every reset's reload: FirmwareModule::load).
+    m->cpu.firmware().set_params(spec.firmware_params);
+    const nlohmann::ordered_json fw_params = firmware_params_json(m->cpu.firmware(), spec.firmware_params);
     const sc_time end(spec.duration_s, SC_SEC);
     m->ctx.horizon = end;
     m->cpu.set_ends_on_kernel_event(true);  // RunControl below stops the run with sc_stop at an event
@@ -167,6 +188,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     s["scenario"] = spec.name;
     s["seed"] = spec.seed;
     s["firmware"] = spec.firmware_label;
+    if (!fw_params.empty()) s["firmware_params"] = fw_params;  // every parameter, as the run used it
     s["board"] = spec.board == BoardKind::selftest ? "selftest" : "imu";
     s["sim_time_s"] = t_end.to_seconds();
     s["recording_s"] = spec.duration_s;  // the run goes on past it while a requested transfer comes in

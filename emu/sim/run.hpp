@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "emu/board/imu_board.hpp"
+#include "emu/mcu/fw_params.hpp"
 #include "emu/sim/live_uart_spec.hpp"
 #include "tools/host/pipeline.hpp"
 #include "models/motion/trajectory.hpp"
@@ -47,6 +48,9 @@ struct RunSpec {
     std::uint64_t seed = 0;
     std::string firmware_path;   // resolved path of the firmware module
     std::string firmware_label;  // as the scenario named it (for the summary)
+    // firmware.params and the device keys mapped onto them (tools/emu/scenario_firmware.cpp),
+    // set in the module after every load, before main(); the rest keep their defaults.
+    mcu::FwParamValues firmware_params;
     std::vector<HostSend> host;  // what the PC sends over the UART, and when
     double pc_baud = 9600.0;
     bool sosc_crystal = true;

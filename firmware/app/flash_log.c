@@ -1,6 +1,7 @@
 #include "flash_log.h"
 
 #include "logger_event.h"
+#include "logger_params.h"
 
 #include "mcu.h"
 #include "sst25vf.h"
@@ -139,7 +140,7 @@ static void flog_event(uint8_t cause, uint32_t page) {
     logger_event(cause, page);
 }
 
-#if !defined(LOGGER_SEED_NO_RECOVERY) && !defined(LOGGER_SEED_PAGE_PER_SAMPLE)
+#ifndef LOGGER_SEED_NO_RECOVERY
 static uint8_t stuck; /* a BUSY wait timed out: the part may still be in that operation */
 
 /* Reads back n bytes at a: 1 if they are data. 0 also if the part stayed BUSY (*timed_out). */
@@ -216,16 +217,18 @@ static void check_commit(flog_region *r) {
 
 uint32_t flog_write(flog_region *r, const uint8_t *data, uint16_t n) {
     uint32_t at = r->pos;
-#ifdef LOGGER_SEED_PAGE_PER_SAMPLE
-    /* The seed: one page program per 6-byte record, wherever it falls. A record that starts
-     * within 6 bytes of a page end wraps to that page's start (a page-wrap hazard). */
-    while (n >= FLOG_REC) {
-        (void)sst25_program(r->pos, data, FLOG_REC);
-        r->pos += FLOG_REC;
-        data += FLOG_REC;
-        n = (uint16_t)(n - FLOG_REC);
+    if (FWP(flash_write) == FLASH_WRITE_PAGE_PER_SAMPLE) {
+        /* The seed: one page program per 6-byte record, wherever it falls. A record that starts
+         * within 6 bytes of a page end wraps to that page's start (a page-wrap hazard). */
+        while (n >= FLOG_REC) {
+            (void)sst25_program(r->pos, data, FLOG_REC);
+            r->pos += FLOG_REC;
+            data += FLOG_REC;
+            n = (uint16_t)(n - FLOG_REC);
+        }
+        return at;
     }
-#elif defined(LOGGER_SEED_NO_RECOVERY)
+#if defined(LOGGER_SEED_NO_RECOVERY)
     while (n) {
         uint16_t room = (uint16_t)(SST25_PAGE - (r->pos & (SST25_PAGE - 1u)));
         uint16_t k = n < room ? n : room;

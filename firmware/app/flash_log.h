@@ -2,8 +2,8 @@
  * The flash log (docs/formats.md): two regions of 6-byte records. At each tick position a
  * region holds a tick record followed by the sample records it counts, or a gap record; the
  * first erased (0xFF) tick position ends a region. One job: lay records into the SST25VF064C
- * without ever crossing a 256-byte page (or, with LOGGER_SEED_PAGE_PER_SAMPLE, one page program
- * per 6-byte record as the seed), commit each tick once all of it is programmed, and find where
+ * without ever crossing a 256-byte page (or, with the parameter flash_write page_per_sample, one page
+ * program per 6-byte record as the seed), commit each tick once all of it is programmed, and find where
  * the log ends after any reset, past damage a power loss left.
  */
 #ifndef FIRMWARE_APP_FLASH_LOG_H

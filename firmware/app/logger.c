@@ -8,9 +8,11 @@
  * - I2C2 400 kHz nominal (BRG 9: 385 kHz). UART1 9600 8N1 (BRG 25: 9615 baud).
  * - SPI1 mode 0 at 2 MHz: the seed's 4 MHz = Fcy / 1 needs 1:1 x 1:1, which the PIC24 does
  *   not allow (emu reports prescale-1-1); the fastest allowed is 1:1 x 2:1 = Fcy / 2.
- * - MMA8451Q 100 Hz, +-2 g, circular FIFO; IMU-3000 100 Hz, +-250 deg/s, gyro X/Y/Z into the
- *   FIFO with FIFO_FOOTER (a read leaves the footer word). Flash unprotected (WRSR 00).
- * - Timer1 on the 32.768 kHz SOSC (counts in Sleep), PR1 3276: a tick every 0.100006 s. Its
+ * - Parameters (logger_params.h; `emu fw info logger`): by default MMA8451Q 100 Hz, +-2 g,
+ *   circular FIFO; IMU-3000 100 Hz, +-250 deg/s, 42 Hz DLPF, gyro X/Y/Z into the FIFO with
+ *   FIFO_FOOTER (a read leaves the footer word); the accelerometer on I2C2 (accel_bus mcu);
+ *   buffered flash writes; the log kept over a restart. Flash unprotected (WRSR 00).
+ * - Timer1 on the 32.768 kHz SOSC (counts in Sleep), PR1 tick_pr1 (3276: a tick every 0.100006 s). Its
  *   ISR reads the accelerometer FIFO (F_STATUS, then all samples), then the gyro FIFO
  *   (FIFO_COUNT, then all but the footer word), builds one tick per region in RAM ([gap record]
  *   tick record + samples) and programs it, split at 256-byte page boundaries, then commits
@@ -24,17 +26,12 @@
  *   Before Sleep: TX drained (TRMT), U1MODE.WAKE set: the PC's first character (send "\0")
  *   wakes the part; main then Idles (UART running) for 2-3 ticks after any UART activity.
  *
- * Build options (-D):
- *   LOGGER_SEED_ERASE_AT_START   erase the chip at every start (the seed); default: keep the
- *                                log, find the write position by scanning, erase only on 'e'.
- *   LOGGER_SEED_PAGE_PER_SAMPLE  one page program per 6-byte record (the seed; records cross
- *                                pages and wrap); default: split at page boundaries.
+ * Build options (-D); the seed's erase at start, page program per sample and the aux jumper
+ * are parameters (erase_at_start, flash_write, accel_bus in logger_params.h):
  *   LOGGER_SEED_NO_RECOVERY      no fault recovery (the seed): polls without time-outs, no
  *                                retries, no re-initialisation, no watchdog (issue #13); UART
  *                                characters with FERR/PERR are taken as they come, and the
  *                                transfer is LOG1 (one CRC per section).
- *   LOGGER_ACCEL_ON_AUX          jumpers J2/J3 2-3: the accelerometer is read by the IMU-3000's
- *                                aux master into the gyro FIFO.
  *   LOGGER_GYRO_START/_END, LOGGER_ACCEL_START/_END   region bounds [start, end).
  *   LOGGER_TEST_RESET_AT_TICK=n  (tests) software reset once, at tick n of the first boot.
  *   LOGGER_TEST_EVENTS_AT_TICK=n (tests) six events queued at tick n (logger_event.h).
@@ -43,15 +40,16 @@
  *
  * Static RAM (host build, `nm -S --size-sort` of the logger's app + driver objects; the
  * XC16 build has the same buffers):
- *   raw 510 + gyro_tick 390 + accel_tick 198 (228 with LOGGER_ACCEL_ON_AUX) + xfer_buf 64
- *   + regions 24 + counters/state 35 = 1219 bytes (.bss 1195, .data 24), aux build 1249,
- *   of the part's 8192: more than 6.9 KB left for the stack.
+ *   raw 510 + gyro_tick 390 + accel_tick 228 (sized for accel_bus gyro_aux, whose ticks hold
+ *   up to 37 samples; 198 would do for mcu) + xfer_buf 64 + regions 24 + counters/state 35 =
+ *   1249 bytes before the parameters, of the part's 8192: more than 6.9 KB left for the stack.
  */
 #include <stdint.h>
 
 #include "flash_log.h"
 #include "i2c2.h"
 #include "logger_event.h"
+#include "logger_params.h"
 #include "logger_wdt.h"
 #include "imu3000.h"
 #include "log_xfer.h"
@@ -77,15 +75,15 @@
 #define LOGGER_ACCEL_END 0x800000ul
 #endif
 
-/* Gyro FIFO record: GX GY GZ [AX AY AZ] FOOTER, 2 bytes each. */
-#ifdef LOGGER_ACCEL_ON_AUX
-#define GYRO_REC 14u
-#define ACCEL_MAX 37u /* 510 / 14 + 1 */
-#else
-#define GYRO_REC 8u
-#define ACCEL_MAX MMA_FIFO_MAX
-#endif
+/* Gyro FIFO record: GX GY GZ [AX AY AZ] FOOTER, 2 bytes each (logger_params.h). */
+#define AUX (FWP(accel_bus) == ACCEL_BUS_GYRO_AUX)
+#define GYRO_REC LOGGER_GYRO_REC
+#define ACCEL_MAX_AUX 37u /* 510 / 14 + 1 */
+#define ACCEL_MAX (AUX ? ACCEL_MAX_AUX : MMA_FIFO_MAX)
 #define GYRO_MAX 64u /* 510 / 8 + 1 */
+#if defined(SENSOR_HEALTH)
+#define HEALTH (!AUX) /* sensor_health.c does not handle the accelerometer behind the aux master */
+#endif
 
 enum { ST_STOPPED = 0, ST_RECORDING = 1, ST_FULL = 2 };
 
@@ -104,7 +102,7 @@ static uint8_t raw[IMU_FIFO_BYTES - 2u];
  * the most events a tick carries (logger_event.h) is always there, before the tick record. */
 #define PREFIX_RECS (1u + LOGGER_EVENTS_PER_TICK + 1u)
 static uint8_t gyro_tick[FLOG_REC * (PREFIX_RECS + 1u + GYRO_MAX)];
-static uint8_t accel_tick[FLOG_REC * (PREFIX_RECS + 1u + ACCEL_MAX)];
+static uint8_t accel_tick[FLOG_REC * (PREFIX_RECS + 1u + ACCEL_MAX_AUX)]; /* the larger of the two */
 #define TICK_AT (FLOG_REC * PREFIX_RECS) /* the tick record's offset in gyro_tick/accel_tick */
 #define SAMPLES_AT (TICK_AT + FLOG_REC)  /* the first sample's */
 static uint8_t phase;       /* byte position within the gyro FIFO record stream */
@@ -117,17 +115,13 @@ static volatile uint8_t cmd_head, cmd_tail;
 /* Time not recorded since the last recorded tick, written as a gap record before the next one
  * (docs/formats.md, "Gap record"): whole Timer1 periods that recorded nothing, the TMR1 phase
  * an `r` cut off, and whether a reset lost the clock altogether. */
-#define T1_PR 3276u                 /* PR1: 10 Hz from the 32.768 kHz SOSC */
-#define T1_PERIOD (T1_PR + 1u)      /* Timer1 counts per tick (TMR1 0..PR1) */
+#define T1_PR ((uint16_t)FWP(tick_pr1))  /* PR1: 3276 = 10 Hz from the 32.768 kHz SOSC */
+#define T1_PERIOD ((uint32_t)T1_PR + 1u) /* Timer1 counts per tick (TMR1 0..PR1) */
 static volatile uint32_t unrecorded_periods;
 static uint32_t gap_counts;
 static uint8_t gap_unknown;
 
-#ifdef LOGGER_SEED_PAGE_PER_SAMPLE
-#define TICK_OPEN 0 /* the seed's scheme has no commit */
-#else
-#define TICK_OPEN 1
-#endif
+#define TICK_OPEN (FWP(flash_write) == FLASH_WRITE_BUFFERED) /* the seed's scheme has no commit */
 
 /* ---- acquisition (Timer1 ISR) ---- */
 
@@ -180,37 +174,38 @@ static void acquire(void) {
         for (i = 0; i < 6u; ++i) logger_event(0x0Fu, 0x100000ul + i); /* 4 kept, 2 counted as dropped */
 #endif
 #ifdef SENSOR_HEALTH
-    na = sh_accel_read(&accel_tick[SAMPLES_AT], &lost_a); /* checked: sensor_health.h */
-    cnt = sh_gyro_count(phase, GYRO_REC, &lost_g, &restart);
-    if (restart) phase = 0;
-#else
-#ifndef LOGGER_ACCEL_ON_AUX
-    fails = i2c2_failures();
-    if (i2c_resync & RESYNC_ACCEL) { /* its FIFO holds samples of a lost tick: restart it, lose this one */
-        mma_fifo_reset();
-        if (!i2c_lost(fails)) i2c_resync &= (uint8_t)~RESYNC_ACCEL;
-        lost_a = 1;
-    } else {
-        na = mma_read_fifo(&accel_tick[SAMPLES_AT], &lost_a); /* accelerometer first, as the seed */
-        if (i2c_lost(fails)) { /* what was read cannot be trusted: none of it, and a fresh FIFO */
-            na = 0;
-            lost_a = 1;
-            fifo_restart(mma_fifo_reset, RESYNC_ACCEL);
-        }
-    }
+    if (HEALTH) {
+        na = sh_accel_read(&accel_tick[SAMPLES_AT], &lost_a); /* checked: sensor_health.h */
+        cnt = sh_gyro_count(phase, (uint8_t)GYRO_REC, &lost_g, &restart);
+        if (restart) phase = 0;
+    } else
 #endif
-    fails = i2c2_failures();
-    if (i2c_resync & RESYNC_GYRO) cnt = IMU_FIFO_BYTES; /* as for the accelerometer */
-    else cnt = imu_fifo_count();
-    if (i2c_lost(fails)) cnt = IMU_FIFO_BYTES; /* count unknown: as an overflow (the FIFO starts over) */
-#endif /* SENSOR_HEALTH */
+    {
+        if (!AUX) {
+            fails = i2c2_failures();
+            if (i2c_resync & RESYNC_ACCEL) { /* its FIFO holds samples of a lost tick: restart it, lose this one */
+                mma_fifo_reset();
+                if (!i2c_lost(fails)) i2c_resync &= (uint8_t)~RESYNC_ACCEL;
+                lost_a = 1;
+            } else {
+                na = mma_read_fifo(&accel_tick[SAMPLES_AT], &lost_a); /* accelerometer first, as the seed */
+                if (i2c_lost(fails)) { /* what was read cannot be trusted: none of it, and a fresh FIFO */
+                    na = 0;
+                    lost_a = 1;
+                    fifo_restart(mma_fifo_reset, RESYNC_ACCEL);
+                }
+            }
+        }
+        fails = i2c2_failures();
+        if (i2c_resync & RESYNC_GYRO) cnt = IMU_FIFO_BYTES; /* as for the accelerometer */
+        else cnt = imu_fifo_count();
+        if (i2c_lost(fails)) cnt = IMU_FIFO_BYTES; /* count unknown: as an overflow (the FIFO starts over) */
+    }
     if (cnt >= IMU_FIFO_BYTES) { /* overflowed: alignment lost, start over */
         fifo_restart(imu_fifo_reset, RESYNC_GYRO);
         phase = 0;
         lost_g = 1;
-#ifdef LOGGER_ACCEL_ON_AUX
-        lost_a = 1;
-#endif
+        if (AUX) lost_a = 1;
     } else if (cnt > 2u) {
         cnt = (uint16_t)(cnt - 2u); /* leave the footer word (PS 10.14) */
         fails = i2c2_failures();
@@ -221,12 +216,10 @@ static void acquire(void) {
                 gyro_tick[SAMPLES_AT + FLOG_REC * ng + p] = raw[i];
                 if (p == 5u && ng < GYRO_MAX) ++ng;
             }
-#ifdef LOGGER_ACCEL_ON_AUX
-            else if (p < 12u) {
+            else if (AUX && p < 12u) {
                 accel_tick[SAMPLES_AT + FLOG_REC * na + (p - 6u)] = raw[i];
                 if (p == 11u && na < ACCEL_MAX) ++na;
             }
-#endif
             phase = (uint8_t)(p + 1u == GYRO_REC ? 0u : p + 1u);
         }
         CYCLES(8u * cnt); /* the de-interleave loop */
@@ -235,16 +228,18 @@ static void acquire(void) {
             phase = 0;
             ng = 0;
             lost_g = 1;
-#ifdef LOGGER_ACCEL_ON_AUX
-            na = 0;
-            lost_a = 1;
-#endif
+            if (AUX) {
+                na = 0;
+                lost_a = 1;
+            }
         }
     }
 #ifdef SENSOR_HEALTH
-    na = sh_accel_frozen(&accel_tick[SAMPLES_AT], na, &lost_a);
-    ng = sh_gyro_frozen(&gyro_tick[SAMPLES_AT], ng, &lost_g, &restart);
-    if (restart) phase = 0;
+    if (HEALTH) {
+        na = sh_accel_frozen(&accel_tick[SAMPLES_AT], na, &lost_a);
+        ng = sh_gyro_frozen(&gyro_tick[SAMPLES_AT], ng, &lost_g, &restart);
+        if (restart) phase = 0;
+    }
 #endif
 
     gap_counts += unrecorded_periods * T1_PERIOD;
@@ -274,14 +269,11 @@ static void acquire(void) {
     /* Each is read back; a failed page is skipped and the tick written again (flash_log.c). */
     at_a = flog_write(&logger_accel, &accel_tick[first], (uint16_t)bytes_a);
     at_g = flog_write(&logger_gyro, &gyro_tick[first], (uint16_t)bytes_g);
-#if !TICK_OPEN
-    (void)at_a;
-    (void)at_g;
-#else
-    /* Only now, with every byte of both ticks programmed, do the records become valid. */
-    (void)flog_commit(&logger_accel, at_a, (uint16_t)(TICK_AT - first), accel_tick[TICK_AT + 4u]);
-    (void)flog_commit(&logger_gyro, at_g, (uint16_t)(TICK_AT - first), gyro_tick[TICK_AT + 4u]);
-#endif
+    if (TICK_OPEN) {
+        /* Only now, with every byte of both ticks programmed, do the records become valid. */
+        (void)flog_commit(&logger_accel, at_a, (uint16_t)(TICK_AT - first), accel_tick[TICK_AT + 4u]);
+        (void)flog_commit(&logger_gyro, at_g, (uint16_t)(TICK_AT - first), gyro_tick[TICK_AT + 4u]);
+    }
     ++logger_tick;
     ++logger_ticks_written;
 }
@@ -349,9 +341,7 @@ ISR(_U1RXInterrupt) {
 }
 
 static void reset_sensors(void) {
-#ifndef LOGGER_ACCEL_ON_AUX
-    mma_fifo_reset();
-#endif
+    if (!AUX) mma_fifo_reset();
     imu_fifo_reset();
     phase = 0;
 }
@@ -370,18 +360,15 @@ static void sensors_standby(void) {
 
 /* Configure both sensors for recording (at start, and on r after a standby). */
 static void sensors_start(void) {
-#ifdef LOGGER_ACCEL_ON_AUX
-    (void)i2c2_write_reg(IMU_ADDR, 0x3D, 0x00); /* aux master off: the pass-through reaches the MMA8451Q */
-    (void)mma_config(0); /* through the IMU-3000's pass-through, before its aux master starts */
-    (void)imu_config(1, MMA_ADDR);
-#else
-    (void)mma_config(1);
-    (void)imu_config(0, 0);
-#endif
+    /* With accel_bus gyro_aux: the aux master off first, so that the pass-through reaches the
+     * MMA8451Q (configured with its FIFO off) before the IMU-3000's aux master starts. */
+    if (AUX) (void)i2c2_write_reg(IMU_ADDR, 0x3D, 0x00);
+    (void)logger_accel_config();
+    (void)logger_gyro_config();
     sensors_asleep = 0;
     phase = 0;
 #ifdef SENSOR_HEALTH
-    sh_started(); /* WHO_AM_I of both at the next tick */
+    if (HEALTH) sh_started(); /* WHO_AM_I of both at the next tick */
 #endif
 }
 
@@ -476,7 +463,7 @@ int main(void) {
     uart1_init(25);
     i2c2_init(9);
 #ifdef SENSOR_HEALTH
-    i2c2_set_event_hook(i2c_event); /* the driver's failures and recoveries, into the log */
+    i2c2_set_event_hook(HEALTH ? i2c_event : logger_event); /* the driver's failures and recoveries, into the log */
 #elif !defined(LOGGER_SEED_NO_RECOVERY)
     i2c2_set_event_hook(logger_event);
 #endif
@@ -485,10 +472,10 @@ int main(void) {
 #ifndef LOGGER_TEST_SKIP_UNPROTECT
     sst25_unprotect();
 #endif
-#ifdef LOGGER_SEED_ERASE_AT_START
-    (void)sst25_chip_erase();
-    (void)sst25_wait_ready_for(SST25_POLLS_ERASE);
-#endif
+    if (FWP(erase_at_start)) { /* the seed's */
+        (void)sst25_chip_erase();
+        (void)sst25_wait_ready_for(SST25_POLLS_ERASE);
+    }
     /* Both scans run: each region's end is its own. A log that already holds records gets a
      * gap of unknown length before the first new tick: no clock survives a reset. */
     gap_unknown = (uint8_t)(flog_scan(&logger_gyro, &next) | flog_scan(&logger_accel, &next));

@@ -4,6 +4,7 @@
 #include "flash_log.h"
 #include "imu3000.h"
 #include "logger_event.h"
+#include "logger_params.h"
 #include "mma8451q.h"
 
 typedef struct {
@@ -57,7 +58,7 @@ static int id_ok(sh_sensor *s, uint8_t sensor) {
     return 0;
 }
 
-static int configure(uint8_t sensor) { return sensor == SH_ACCEL ? mma_config(1) : imu_config(0, 0); }
+static int configure(uint8_t sensor) { return sensor == SH_ACCEL ? logger_accel_config() : logger_gyro_config(); }
 
 /* Before a read: 1 if the sensor may be read this tick. A sensor that is down or unverified
  * must answer with its ID; one that was down is configured again (its FIFO restarts: nothing

@@ -4,8 +4,8 @@
  * sensor that comes back. What it marks: the tick's lost flag (FLOG_LOST, count 0 when it has
  * no samples; tick numbers stay continuous) and an event record with the cause (EV_SENSOR_*,
  * flash_log.h; docs/formats.md "Event record"). Built unless LOGGER_SEED_NO_RECOVERY (the
- * seed's behaviour: no check, no recovery) or LOGGER_ACCEL_ON_AUX (the accelerometer behind
- * the IMU-3000's aux master: not handled here).
+ * seed's behaviour: no check, no recovery); not used with the parameter accel_bus gyro_aux (the
+ * accelerometer behind the IMU-3000's aux master: not handled here).
  *
  * - At start (sh_started) and after any failed read: WHO_AM_I must read the part's ID.
  * - No answer: the tick is lost for that sensor (EV_SENSOR_LOST once per spell). When it
@@ -26,7 +26,7 @@
 
 #include <stdint.h>
 
-#if !defined(LOGGER_SEED_NO_RECOVERY) && !defined(LOGGER_ACCEL_ON_AUX)
+#if !defined(LOGGER_SEED_NO_RECOVERY)
 #define SENSOR_HEALTH 1
 #endif
 

@@ -4,11 +4,11 @@
 
 static uint8_t user_ctrl; /* USER_CTRL without the reset strobes */
 
-int imu_config(int aux, uint8_t aux_addr) {
+int imu_config(int aux, uint8_t aux_addr, uint8_t smplrt_div, uint8_t dlpf_fs) {
     int ok = 1;
-    ok &= i2c2_write_reg(IMU_ADDR, 0x3E, 0x01) == 1; /* PWR_MGM: PLL with X gyro */
-    ok &= i2c2_write_reg(IMU_ADDR, 0x15, 9) == 1;    /* SMPLRT_DIV: 1 kHz / 10 */
-    ok &= i2c2_write_reg(IMU_ADDR, 0x16, 0x03) == 1; /* DLPF_FS: +-250 deg/s, 42 Hz */
+    ok &= i2c2_write_reg(IMU_ADDR, 0x3E, 0x01) == 1;       /* PWR_MGM: PLL with X gyro */
+    ok &= i2c2_write_reg(IMU_ADDR, 0x15, smplrt_div) == 1; /* SMPLRT_DIV: Finternal / (div + 1) */
+    ok &= i2c2_write_reg(IMU_ADDR, 0x16, dlpf_fs) == 1;    /* DLPF_FS: FS_SEL b4..3, DLPF_CFG b2..0 */
     if (aux) {
         ok &= i2c2_write_reg(IMU_ADDR, 0x14, aux_addr) == 1; /* AUX_SLV_ADDR */
         ok &= i2c2_write_reg(IMU_ADDR, 0x18, 0x01) == 1;     /* AUX_BURST_ADDR: OUT_X_MSB */

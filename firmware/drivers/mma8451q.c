@@ -13,17 +13,21 @@ int mma_standby(void) {
     return ok;
 }
 
-int mma_config(int fifo) {
+static uint8_t f_setup_on; /* F_SETUP as mma_config left it (the FIFO mode to restart in) */
+
+int mma_config(uint8_t ctrl_reg1, uint8_t fs, uint8_t f_setup) {
     int ok = mma_standby();
-    ok &= i2c2_write_reg(MMA_ADDR, 0x0E, 0x00) == 1;                          /* XYZ_DATA_CFG: +-2 g */
-    ok &= i2c2_write_reg(MMA_ADDR, 0x09, (uint8_t)(fifo ? 0x40u : 0x00u)) == 1; /* F_SETUP: circular */
-    ok &= i2c2_write_reg(MMA_ADDR, 0x2A, 0x19) == 1;                          /* 100 Hz, ACTIVE */
+    f_setup_on = f_setup;
+    ok &= i2c2_write_reg(MMA_ADDR, 0x0E, fs) == 1;        /* XYZ_DATA_CFG.FS */
+    ok &= i2c2_write_reg(MMA_ADDR, 0x09, f_setup) == 1;   /* F_SETUP: F_MODE, F_WMRK */
+    ok &= i2c2_write_reg(MMA_ADDR, 0x2A, ctrl_reg1) == 1; /* DR, ACTIVE last */
     return ok;
 }
 
 void mma_fifo_reset(void) {
+    /* F_MODE 00 flushes; a change between two non-zero modes must pass through 00 (F_SETUP). */
     (void)i2c2_write_reg(MMA_ADDR, 0x09, 0x00);
-    (void)i2c2_write_reg(MMA_ADDR, 0x09, 0x40);
+    (void)i2c2_write_reg(MMA_ADDR, 0x09, f_setup_on);
 }
 
 int mma_who_am_i(uint8_t *id) { return i2c2_read_regs(MMA_ADDR, 0x0D, id, 1) == 1; }

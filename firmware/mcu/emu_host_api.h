@@ -51,6 +51,29 @@ struct emu_host_api {
  * defines it; the emulator reads it once, at load (emu/mcu/cpu.cpp, Watchdog). */
 extern const uint16_t emu_config1;
 
+/* Firmware parameters (fw_param.h): a module that declares any exports emu_fw_params[]
+ * (emu_fw_param_count entries) and may export emu_fw_params_check. The emulator writes each
+ * value through `address` after every load, before main(), then calls the check: 0, or
+ * "name: why" for values the firmware refuses (docs/firmware.md, "Firmware parameters"). */
+#define EMU_FW_PARAM_INT 0u  /* int32_t */
+#define EMU_FW_PARAM_REAL 1u /* double */
+#define EMU_FW_PARAM_BOOL 2u /* int32_t, 0 or 1 */
+#define EMU_FW_PARAM_WORD 3u /* int32_t, an index into words */
+
+struct emu_fw_param {
+    const char *name;
+    uint32_t kind; /* EMU_FW_PARAM_* */
+    double default_value;
+    const double *choices; /* n_choices > 0: the allowed values; else min..max */
+    uint32_t n_choices;
+    double min, max;
+    const char *const *words; /* WORD: the names of the values 0..n_words-1 */
+    uint32_t n_words;
+    const char *unit;
+    const char *doc;
+    void *address;
+};
+
 /* Defined by firmware/mcu/emu_host_runtime.c inside every host firmware module. */
 extern const struct emu_host_api *emu_host;
 

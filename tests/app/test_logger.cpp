@@ -342,7 +342,7 @@ TEST_CASE("logger: events queued in a tick are written before its tick record in
 }
 
 TEST_CASE("logger: with the seed's erase at start the log before a software reset is lost") {
-    FwHarness h("logger_test_reset_seed_erase");
+    FwHarness h("logger_test_reset", {{"erase_at_start", 1}});
     emu::ImuStimulus at_rest;
     ImuBoard board(*h.mcu, h.diag, h.trace, at_rest, ImuBoardConfig{});
     h.run_for(4.05);
@@ -462,7 +462,7 @@ TEST_CASE("logger: a full region stops recording cleanly and says so") {
 }
 
 TEST_CASE("logger: the seed's page program per sample wraps records inside pages") {
-    FwHarness h("logger_seed_page");
+    FwHarness h("logger", {{"flash_write", 1}});  // page_per_sample
     emu::ImuStimulus at_rest;
     ImuBoard board(*h.mcu, h.diag, h.trace, at_rest, ImuBoardConfig{});
     h.run_for(2.05);
@@ -473,7 +473,7 @@ TEST_CASE("logger: the seed's page program per sample wraps records inside pages
 }
 
 TEST_CASE("logger: accelerometer through the gyro's aux master (J2/J3 2-3)") {
-    FwHarness h("logger_aux");
+    FwHarness h("logger", {{"accel_bus", 1}});  // gyro_aux
     emu::ImuStimulus at_rest;
     ImuBoardConfig cfg;
     cfg.accel_bus = AccelBus::gyro_aux;

@@ -238,7 +238,7 @@ TEST_CASE("checks: a supply dropout resets the device, the seed's erase-at-start
     for (std::size_t i = 0; i < kept.size(); ++i) CHECK(kept[i] == i);
     CHECK(gaps == 2);
 
-    const auto lose = run_walk(dropout + " --firmware logger_seed_erase", 0);
+    const auto lose = run_walk(dropout + " --set firmware.params.erase_at_start=true", 0);
     CHECK(lose["cpu"]["resets"] == 1);
     const auto left = gyro_ticks(out / "flash.bin");
     // The seed erases at start-up: only the ticks after the restart remain, numbered from 0 again.

@@ -72,9 +72,9 @@ std::string show(const fs::path& out, const std::string& what) {
 
 }  // namespace
 
-TEST_CASE("keys: device.accel.odr_hz=800 with the logger (which sets 100 Hz) is an error and fails scenario_not_honoured") {
+TEST_CASE("keys: device.accel.odr_hz=800 with the sampler (which sets 100 Hz, no parameter) is an error and fails scenario_not_honoured") {
     const fs::path out = scratch() / "odr";
-    const auto r = run_with("--set device.accel.odr_hz=800", out);
+    const auto r = run_with("--set firmware=sampler --set device.accel.odr_hz=800", out);
     CAPTURE(r.text);
     CHECK(r.exit_code == 1);
     const auto s = summary_of(out);
@@ -101,6 +101,7 @@ TEST_CASE("keys: device.accel.odr_hz=800 with the logger (which sets 100 Hz) is 
     CHECK(msg.find("CTRL_REG1 = 0x19") != std::string::npos);
     CHECK(msg.find("CTRL_REG1.DR = 0") != std::string::npos);
     CHECK(msg.find("emu_add_firmware") != std::string::npos);
+    CHECK(msg.find("fw_param.h") != std::string::npos);
     CHECK(msg.find("--firmware") != std::string::npos);
     CHECK(r.text.find("scenario-not-honoured") == std::string::npos);  // -q: findings only in summary.json
 
@@ -129,7 +130,18 @@ TEST_CASE("keys: no scenario key is accepted and ignored (every key of docs/scen
         {"--set name=other", "", "summary.json#/scenario"},
         {"--set duration_s=1.3", "", "summary.json#/sim_time_s"},
         {"--set seed=7", "", "flash.bin"},
-        {"--set firmware=logger_seed", "", "flash.bin"},
+        {"--set firmware=logger_test_small", "", "flash.bin"},
+        // firmware.params (the logger's: `emu fw info logger`)
+        {"--set firmware.params.accel_odr_hz=200", "", "flash.bin"},
+        {"--set firmware.params.gyro_dlpf_hz=98", "", "flash.bin"},
+        {"--set firmware.params.tick_pr1=1637", "", "flash.bin"},
+        {"--set firmware.params.flash_write=page_per_sample", "", "flash.bin"},
+        {"--set firmware.params.erase_at_start=true", "--set device.flash.image=" + img, "flash.bin"},
+        {"--set firmware.params.accel_bus=gyro_aux", "", "summary.json#/bus/i2c_aux/transactions"},
+        {"--set firmware.params.accel_odr=200", "", "error:has no parameter 'accel_odr'; its parameters: accel_bus"},
+        {"--set firmware.params.accel_range_g=3", "", "error:key 'firmware.params.accel_range_g': 3 is not a value"},
+        {"--set firmware.params.gyro_rate_hz=300", "", "error:refuses it: gyro_rate_hz: the IMU-3000 samples at 1 kHz"},
+        {"--set firmware.params.accel_odr_hz=200", "--set firmware=sampler", "error:declares no parameters"},
         {"--set board=selftest", "", "error:has no effect on board: selftest"},
         {"--set 'include=" + std::string(EMU_SOURCE_DIR) + "/scenarios/walk.yaml'", "",
          "error:key 'include' cannot be set with --set"},  // in a file it acts: every shipped scenario test
@@ -138,8 +150,14 @@ TEST_CASE("keys: no scenario key is accepted and ignored (every key of docs/scen
         // The logger reaches the accelerometer through the IMU-3000's pass-through: the same data,
         // over the aux bus.
         {"--set device.accel_bus=gyro_aux", "", "summary.json#/bus/i2c_aux/transactions"},
-        {"--set device.accel.odr_hz=800", "", "finding:mma8451q/scenario-not-honoured"},
-        {"--set device.accel.range_g=8", "", "finding:mma8451q/scenario-not-honoured"},
+        // The logger declares these as parameters: the key sets it, the intent check verifies it.
+        {"--set device.accel.odr_hz=200", "", "flash.bin"},
+        {"--set device.accel.odr_hz=800", "", "error:refuses it: accel_odr_hz"},
+        {"--set device.accel.range_g=8", "", "flash.bin"},
+        {"--set device.accel.range_g=8", "--set firmware.params.accel_range_g=4", "error:one setting given twice"},
+        // Firmware without the parameter: an intent the firmware does not honour is a finding.
+        {"--set device.accel.odr_hz=800", "--set firmware=sampler", "finding:mma8451q/scenario-not-honoured"},
+        {"--set device.accel.range_g=8", "--set firmware=sampler", "finding:mma8451q/scenario-not-honoured"},
         {"--set device.accel.clock_ppm=50000", "", "flash.bin"},
         {"--set 'device.accel.bias_g=[0.1, 0, 0]'", "", "flash.bin"},
         {"--set 'device.accel.scale=[1.1, 1, 1]'", "", "flash.bin"},
@@ -152,8 +170,10 @@ TEST_CASE("keys: no scenario key is accepted and ignored (every key of docs/scen
         {"--set 'device.accel.random_walk_g_rts=[0.01, 0.01, 0.01]'", "", "flash.bin"},
         {"--set 'device.accel.misalignment=[[1, 0.05, 0], [0, 1, 0], [0, 0, 1]]'", "", "flash.bin"},
         {"--set device.accel.clock_jitter_s=1e-4", "", "truth_accel.csv"},
-        {"--set device.gyro.rate_hz=200", "", "finding:gyro/scenario-not-honoured"},
-        {"--set device.gyro.range_dps=500", "", "finding:gyro/scenario-not-honoured"},
+        {"--set device.gyro.rate_hz=200", "", "flash.bin"},
+        {"--set device.gyro.range_dps=500", "", "flash.bin"},
+        {"--set device.gyro.rate_hz=200", "--set firmware=sampler", "finding:gyro/scenario-not-honoured"},
+        {"--set device.gyro.range_dps=500", "--set firmware=sampler", "finding:gyro/scenario-not-honoured"},
         {"--set device.gyro.clock_ppm=50000", "", "flash.bin"},
         {"--set 'device.gyro.bias_dps=[1, 0, 0]'", "", "flash.bin"},
         {"--set 'device.gyro.scale=[1.1, 1, 1]'", "", "flash.bin"},

@@ -27,6 +27,9 @@ add_executable(fuzz_scenario fuzz_scenario.cpp
   ${PROJECT_SOURCE_DIR}/tools/emu/scenario_keys.cpp
   ${PROJECT_SOURCE_DIR}/tools/emu/scenario_motion.cpp
   ${PROJECT_SOURCE_DIR}/tools/emu/scenario_faults.cpp
+  ${PROJECT_SOURCE_DIR}/tools/emu/scenario_firmware.cpp
+  ${PROJECT_SOURCE_DIR}/emu/mcu/firmware_module.cpp
+  ${PROJECT_SOURCE_DIR}/emu/mcu/fw_params.cpp
   ${PROJECT_SOURCE_DIR}/tools/emu/fault_kinds.cpp
   ${PROJECT_SOURCE_DIR}/tools/emu/yaml_tree.cpp
   ${PROJECT_SOURCE_DIR}/emu/sim/checks.cpp)
@@ -37,7 +40,8 @@ add_executable(fuzz_scenario fuzz_scenario.cpp
 target_include_directories(fuzz_scenario PRIVATE ${PROJECT_SOURCE_DIR} $<TARGET_PROPERTY:emu_sim,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_definitions(fuzz_scenario PRIVATE EMU_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SC_DISABLE_API_VERSION_CHECK)
 target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer)
-target_link_libraries(fuzz_scenario PRIVATE emu_fuzz_input emu_host emu_models_motion yaml-cpp)
+target_include_directories(fuzz_scenario PRIVATE ${PROJECT_SOURCE_DIR}/emu/mcu ${PROJECT_SOURCE_DIR}/firmware/mcu)
+target_link_libraries(fuzz_scenario PRIVATE emu_fuzz_input emu_host emu_models_motion yaml-cpp ${CMAKE_DL_LIBS})
 list(APPEND EMU_FUZZERS fuzz_scenario)
 
 add_custom_target(fuzzers DEPENDS ${EMU_FUZZERS})

@@ -42,10 +42,12 @@ struct FwHarness {
     mcu::Clock clock;
     std::unique_ptr<mcu::Pic24fj64gb004> mcu;
 
-    explicit FwHarness(const std::string& firmware_name) {
+    // params: firmware parameters (emu/mcu/fw_params.hpp), set before main() and after every reset.
+    explicit FwHarness(const std::string& firmware_name, mcu::FwParamValues params = {}) {
         trace.add(&rec);
         mcu = std::make_unique<mcu::Pic24fj64gb004>("mcu", diag, trace, clock,
                                                      std::string(EMU_FIRMWARE_DIR) + "/" + firmware_name + ".so");
+        mcu->cpu.firmware().set_params(std::move(params));
     }
     void run_for(double seconds) { sc_core::sc_start(sc_core::sc_time(seconds, sc_core::SC_SEC)); }
     template <class T>

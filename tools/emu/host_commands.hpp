@@ -24,6 +24,7 @@ HostCommand add_plot_command(CLI::App& app);
 HostCommand add_motion_command(CLI::App& app);
 HostCommand add_results_command(CLI::App& app);
 HostCommand add_tune_command(CLI::App& app);
-HostCommand add_faults_command(CLI::App& app);  // not a PC-side command: lists the scenario fault kinds
+HostCommand add_faults_command(CLI::App& app);
+HostCommand add_fw_command(CLI::App& app);  // `emu fw info NAME`: a firmware module's parameters (cmd_fw.cpp)  // not a PC-side command: lists the scenario fault kinds
 
 }  // namespace emu::cli

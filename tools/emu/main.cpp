@@ -259,7 +259,8 @@ int sc_main(int argc, char** argv) {
     const std::vector<emu::cli::HostCommand> host = {
         emu::cli::add_decode_command(app), emu::cli::add_calibrate_command(app), emu::cli::add_fuse_command(app),
         emu::cli::add_score_command(app), emu::cli::add_motion_command(app), emu::cli::add_plot_command(app),
-        emu::cli::add_results_command(app), emu::cli::add_tune_command(app), emu::cli::add_faults_command(app)};
+        emu::cli::add_results_command(app), emu::cli::add_tune_command(app), emu::cli::add_faults_command(app),
+        emu::cli::add_fw_command(app)};
 
     try {
         app.parse(argc, argv);

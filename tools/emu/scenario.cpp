@@ -102,6 +102,14 @@ Scenario load_scenario(const std::string& path, const std::string& firmware_over
         if (s.substr(0, eq) == "include")
             fail_at(w, "key 'include' cannot be set with --set (includes are merged before --set values apply): "
                        "write it in the scenario file");
+        // firmware.params.X on `firmware: NAME`: the name stays (firmware: {name: NAME, params: ...}).
+        if (s.rfind("firmware.", 0) == 0)
+            if (Node* f = root.find("firmware"); f && f->is_scalar()) {
+                Node name = *f;
+                f->kind = Node::Kind::map;
+                f->scalar.clear();
+                f->map.emplace_back("name", name);
+            }
         set_path(root, s.substr(0, eq), parse_yaml_value(s.substr(eq + 1), w));
     }
 
@@ -126,6 +134,7 @@ Scenario load_scenario(const std::string& path, const std::string& firmware_over
         }
     }
     sc.spec.firmware_label = sc.firmware;
+    read_firmware_params(root, sc);
     return sc;
 }
 

@@ -157,7 +157,7 @@ void read_top(const Node& root, Scenario& sc) {
         if (v != std::floor(v)) fail_at(n->where, "key 'seed': expected a whole number >= 0");
         s.seed = static_cast<std::uint64_t>(v);
     }
-    sc.firmware = read_text(require(root, "firmware", ""), "firmware");
+    sc.firmware = read_firmware_name(require(root, "firmware", ""));
     if (const Node* n = root.find("board"))
         s.board = read_word(*n, "board", {"imu", "selftest"}) == "imu" ? sim::BoardKind::imu : sim::BoardKind::selftest;
     if (s.board == sim::BoardKind::selftest) reject_imu_keys(root);

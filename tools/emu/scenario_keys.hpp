@@ -37,6 +37,18 @@ void read_faults(const Node& n, Scenario& sc);  // scenario_faults.cpp
 // repeated name is an error naming the key, its index and the valid names.
 std::vector<std::string> read_baselines(const Node& n, const std::string& key);
 
+// firmware: NAME or {name: NAME, params: {...}} (scenario_firmware.cpp). read_firmware_name
+// reads the name; read_firmware_params, once the module is found (spec.firmware_path), checks
+// the params against the module's table, maps the device keys onto them and fills
+// spec.firmware_params and the intents (spec.accel_odr_hz, ...).
+std::string read_firmware_name(const Node& n);
+void read_firmware_params(const Node& root, Scenario& sc);
+// The device keys that set a firmware parameter of the same meaning, when the firmware declares it.
+struct DeviceParam {
+    std::string device_key, param;
+};
+const std::vector<DeviceParam>& device_params();
+
 // The named checks a scenario's expect: may set (issue #5 evaluates them).
 const std::vector<std::string>& known_checks();
 

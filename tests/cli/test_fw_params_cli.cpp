@@ -112,8 +112,9 @@ TEST_CASE("fw params cli: scenario errors name the file, line and key - unknown,
     CHECK(r2.text.find("key 'firmware.params.flash_write': 'pages' is not one of buffered, page_per_sample") !=
           std::string::npos);
 
-    // The firmware's own check: the key that set it, and why.
-    const fs::path sc3 = scenario("bad3", "logger", "  gyro: {rate_hz: 300}\n");
+    // The firmware's own check: the key that set it, and why. 2 kHz is a rate the part makes
+    // (8 kHz / 4), but only with DLPF_CFG 0, which the logger's default gyro_dlpf_hz 42 is not.
+    const fs::path sc3 = scenario("bad3", "logger", "  gyro: {rate_hz: 2000}\n");
     const auto r3 = run(sc3, scratch() / "bad3");
     CAPTURE(r3.text);
     CHECK(r3.exit_code == 2);
@@ -129,6 +130,22 @@ TEST_CASE("fw params cli: scenario errors name the file, line and key - unknown,
     CHECK(r5.exit_code == 2);
     CHECK(r5.text.find("--set firmware.params.tick_pr1=10") != std::string::npos);
     CHECK(r5.text.find("expected a whole number from 327 to 65535") != std::string::npos);
+}
+
+TEST_CASE("fw params cli: tick_pr1 1637 ticks every 0.05 s and the PC side times the ticks by it") {
+    const fs::path sc = scratch() / "tick.yaml";
+    std::ofstream(sc) << "name: tick\nduration_s: 4\nseed: 3\nfirmware: {name: logger, params: {tick_pr1: 1637}}\n"
+                      << "host:\n  - {at_s: 0.05, send: \"\\0r\"}\n";
+    const fs::path out = scratch() / "tick";
+    const auto r = run(sc, out);
+    CAPTURE(r.text);
+    REQUIRE(r.exit_code <= 1);
+    const auto s = summary_of(out);
+    CHECK(s["firmware_params"]["tick_pr1"] == 1637);
+    CHECK(s["cpu"]["isr"]["T1"]["count"].get<int>() >= 78);  // 4 s / 0.05 s
+    // The seed board's clocks: accelerometer +10 %, gyro -10 % of 100 Hz, whatever the tick.
+    CHECK(s["pc"]["accel_rate_hz"].get<double>() == doctest::Approx(110).epsilon(0.01));
+    CHECK(s["pc"]["gyro_rate_hz"].get<double>() == doctest::Approx(90).epsilon(0.01));
 }
 
 TEST_CASE("fw params cli: emu fw info lists the parameters with defaults, limits, units and meaning") {

@@ -195,6 +195,13 @@ void read_firmware_params(const Node& root, Scenario& sc) {
                                set.empty() ? std::string() : fmt::format(" (set: {})", fmt::join(set, ", "))));
     }
     sc.spec.firmware_params = values;
+    // The PC side times ticks by the firmware's tick period, which the log does not record.
+    if (const mcu::FwParam* pr = find_param(table, "tick_pr1")) {
+        double v = pr->default_value;
+        for (const auto& [n, x] : values)
+            if (n == "tick_pr1") v = x;
+        sc.spec.pipeline.tick_period_s = (v + 1.0) / host::kTimer1Hz;
+    }
 }
 
 }  // namespace emu::cli

@@ -84,7 +84,7 @@ double tick_time_s(std::uint32_t tick, const std::vector<GapData>& gaps, double 
     return t;
 }
 
-double DecodedLog::tick_time_s(std::uint32_t tick, double period_s) const { return host::tick_time_s(tick, gaps, period_s); }
+double DecodedLog::tick_time_s(std::uint32_t tick) const { return host::tick_time_s(tick, gaps, tick_period_s); }
 
 const char* crc_state_name(CrcState c) {
     switch (c) {

@@ -163,9 +163,12 @@ struct DecodedLog {
     std::vector<EventData> events;
     std::vector<LogSegment> segments;     // split at unknown gaps; one when there is none
     std::size_t tick_count() const;       // distinct tick numbers decoded in either sensor
-    // The ISR time of tick k: (k + 1) · period + the known gaps at or before k (an unknown gap
-    // counts as zero). Time 0 is the first Timer1 start.
-    double tick_time_s(std::uint32_t tick, double period_s = kTickPeriod_s) const;
+    // The firmware's tick period: kTickPeriod_s unless the run says otherwise (the logger's
+    // parameter tick_pr1: PipelineOptions::tick_period_s). The log itself does not record it.
+    double tick_period_s = kTickPeriod_s;
+    // The ISR time of tick k: (k + 1) · tick_period_s + the known gaps at or before k (an
+    // unknown gap counts as zero). Time 0 is the first Timer1 start.
+    double tick_time_s(std::uint32_t tick) const;
     // No damage, no warning, no lost tick, every CRC received and good (UART).
     bool clean() const;
 };

@@ -69,7 +69,7 @@ std::vector<ImuSeries> split_segments(const ImuSeries& imu, const DecodedLog& lo
     if (parts.size() == 1) parts.front().samples.reserve(imu.samples.size());
     std::size_t k = 0;
     for (const auto& s : imu.samples) {
-        while (k + 1 < log.segments.size() && s.t_s >= log.tick_time_s(log.segments[k + 1].first_tick) - kTickPeriod_s) ++k;
+        while (k + 1 < log.segments.size() && s.t_s >= log.tick_time_s(log.segments[k + 1].first_tick) - log.tick_period_s) ++k;
         parts[k].samples.push_back(s);
     }
     return parts;
@@ -201,7 +201,7 @@ std::vector<std::size_t> segment_ends(const ImuSeries& imu, const DecodedLog& lo
     std::size_t k = 0;
     for (std::size_t i = 0; i < imu.samples.size(); ++i) {
         const double t = imu.samples[i].t_s;
-        while (k + 1 < log.segments.size() && t >= log.tick_time_s(log.segments[k + 1].first_tick) - kTickPeriod_s) {
+        while (k + 1 < log.segments.size() && t >= log.tick_time_s(log.segments[k + 1].first_tick) - log.tick_period_s) {
             ends[k + 1] = ends[k];
             ++k;
         }
@@ -268,6 +268,7 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
     Json pc = Json::object();
     std::string used;
     DecodedLog log = decode_run_source(dir, o.source, used, mem ? mem->uart : nullptr, mem ? mem->flash : nullptr);
+    log.tick_period_s = o.tick_period_s;
     pc["source"] = used;
     pc["ticks"] = log.tick_count();
     pc["clean"] = log.clean();

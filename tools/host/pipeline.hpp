@@ -41,6 +41,9 @@ struct PipelineOptions {
     // small search there, not a guess between the strides of a periodic motion. Empty: search.
     std::vector<double> restart_first_tick_s;
     double score_from_s = 0;            // score estimates from this truth time on
+    // The firmware's tick period (a run of the logger with firmware parameter tick_pr1 sets it:
+    // (PR1 + 1) / 32768 s); the flash log does not record it.
+    double tick_period_s = kTickPeriod_s;
 };
 
 // The pieces of run_pipeline that `emu tune` re-uses to fuse a run folder again with other

@@ -273,7 +273,7 @@ ImuSeries seed_series(const DecodedLog& log, const Calibration* cal, TimebaseRep
         if (!have_a || !have_g) continue;  // nothing yet to pad with
         for (int i = 0; i < kPerTick; ++i) {
             ImuSample s;
-            s.t_s = log.tick_time_s(k) - kTickPeriod_s + i * kTickPeriod_s / kPerTick;
+            s.t_s = log.tick_time_s(k) - log.tick_period_s + i * log.tick_period_s / kPerTick;
             s.accel_g = va[i];
             s.gyro_dps = vg[i];
             s.accel_clipped = ca_bits[i];
@@ -281,8 +281,8 @@ ImuSeries seed_series(const DecodedLog& log, const Calibration* cal, TimebaseRep
             out.samples.push_back(s);
         }
     }
-    rep.accel_rate_hz = no_a ? std::nan("") : kPerTick / kTickPeriod_s;
-    rep.gyro_rate_hz = no_g ? std::nan("") : kPerTick / kTickPeriod_s;
+    rep.accel_rate_hz = no_a ? std::nan("") : kPerTick / log.tick_period_s;
+    rep.gyro_rate_hz = no_g ? std::nan("") : kPerTick / log.tick_period_s;
     return out;
 }
 
@@ -307,9 +307,9 @@ ImuSeries to_imu(const DecodedLog& log, Timebase tb, const Calibration* cal, Tim
         out = seed_series(log, cal, rep);
     } else {
         SensorTimeline a = estimate_timeline(log.accel, SensorKind::accel, cal && cal->accel ? &*cal->accel : nullptr,
-                                             kTickPeriod_s, log.gaps);
+                                             log.tick_period_s, log.gaps);
         const SensorTimeline g = estimate_timeline(log.gyro, SensorKind::gyro, cal && cal->gyro ? &*cal->gyro : nullptr,
-                                                   kTickPeriod_s, log.gaps);
+                                                   log.tick_period_s, log.gaps);
         if (accel_via_aux(log) && !a.t_s.empty()) {
             // The zero record, and any more zeros before the MMA8451Q's first conversion (its
             // turn-on time, 2/ODR + 1 ms, can exceed one gyro period), are not data.

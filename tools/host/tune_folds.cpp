@@ -139,7 +139,11 @@ TuneFold run_fold(const std::string& dir, const Mount& mount, double score_from_
             "was run from (the repository's root for the shipped scenarios)", summary_path.string(), cal_path));
 
     std::string decoded_from;
-    const DecodedLog log = decode_run_source(dir, source, decoded_from);
+    DecodedLog log = decode_run_source(dir, source, decoded_from);
+    // A firmware with the logger's tick_pr1 parameter ticked at (PR1 + 1) / 32768 s, as emu run's
+    // PC side assumed (tools/emu/scenario_firmware.cpp).
+    if (s.contains("firmware_params") && s["firmware_params"].contains("tick_pr1") && s["firmware_params"]["tick_pr1"].is_number())
+        log.tick_period_s = (s["firmware_params"]["tick_pr1"].get<double>() + 1.0) / kTimer1Hz;
     Calibration cal;
     if (cal_values)
         cal = calibration_from_json(*cal_values, summary_path.string() + ": pc.calibration_values");

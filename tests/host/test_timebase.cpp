@@ -177,7 +177,7 @@ TEST_CASE("timebase: a lost tick and a FIFO overflow break the sample chain, no 
 }
 
 TEST_CASE("timebase: the accelerometer through the gyro's aux master - the zero record left out, one sample earlier") {
-    // LOGGER_ACCEL_ON_AUX: both regions hold the same count every tick; record n of the
+    // accel_bus gyro_aux (the logger's parameter): both regions hold the same count every tick; record n of the
     // accelerometer holds the burst read with gyro sample n - 1, so the first is all zeros.
     std::vector<double> tg;
     DecodedLog log;

@@ -74,7 +74,7 @@ SensorTimeline estimate_timeline(const SensorLog& log, SensorKind kind, const Se
 ImuSeries resample_linear(const SensorTimeline& accel, const SensorTimeline& gyro, double rate_hz = 100.0);
 
 // The accelerometer was read through the IMU-3000's aux master (jumpers J2/J3 2-3,
-// LOGGER_ACCEL_ON_AUX; docs/formats.md): both regions hold the same count in every tick and the
+// the logger's parameter accel_bus gyro_aux; docs/formats.md): both regions hold the same count in every tick and the
 // very first accelerometer record is all zeros (record n holds the burst of gyro sample n - 1).
 // The log says so nowhere else; a real sample of exactly 0, 0, 0 (free fall, to the count) is
 // not expected as the first one.

@@ -38,11 +38,12 @@
  *   LOGGER_TEST_SKIP_UNPROTECT   (tests) leave the flash as it powers up, write-protected: every
  *                                program is refused (emu's flash_hazards check must see it).
  *
- * Static RAM (host build, `nm -S --size-sort` of the logger's app + driver objects; the
- * XC16 build has the same buffers):
- *   raw 510 + gyro_tick 390 + accel_tick 228 (sized for accel_bus gyro_aux, whose ticks hold
- *   up to 37 samples; 198 would do for mcu) + xfer_buf 64 + regions 24 + counters/state 35 =
- *   1249 bytes before the parameters, of the part's 8192: more than 6.9 KB left for the stack.
+ * Static RAM (host build, `nm -S --size-sort` of the logger's app + driver objects but
+ * logger_params.o, whose globals and table are host-only: on XC16 the parameters are
+ * constants; the XC16 build has the same buffers): raw 510 + gyro_tick 426 + accel_tick 264
+ * (sized for accel_bus gyro_aux, whose ticks hold up to 37 samples; 234 would do for mcu) +
+ * xfer_buf 64 + the rest = 1489 bytes (host pointers are 8 bytes, 2 on the PIC24), of the
+ * part's 8192: more than 6.5 KB left for the stack.
  */
 #include <stdint.h>
 

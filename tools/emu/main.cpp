@@ -234,7 +234,8 @@ int sc_main(int argc, char** argv) {
                                        "perfetto (trace.json: ISR slices, sleep, I2C transactions, flash busy, FIFO and "
                                        "battery counters, for ui.perfetto.dev)")
         ->delimiter(',');
-    run->add_option("--set", sets, "Override a scenario key, e.g. --set device.accel.clock_ppm=20000 "
+    run->add_option("--set", sets, "Override a scenario key, e.g. --set device.accel.clock_ppm=20000 or a firmware parameter, "
+                                   "--set firmware.params.accel_odr_hz=200 (emu fw info NAME lists them) "
                                    "(repeatable; applied after include:)");
     run->add_flag("--quiet,-q", quiet, "No progress line and no findings on stderr (the progress line: redrawn on a "
                                    "terminal, a line every 5 s otherwise)");

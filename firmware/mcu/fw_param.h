@@ -10,7 +10,9 @@
  *   FW_PARAMS_DECLARE(MY_PARAMS)     in a header every user of the values includes
  *   FW_PARAMS_DEFINE(MY_PARAMS)      in exactly one .c file
  *   FW_PARAMS_CHECK(my_check)        optional, in that .c file: const char *my_check(void)
- *                                    returns 0, or "name: why" for a combination it rejects
+ *                                    returns 0, or "name: why" for a combination it rejects;
+ *                                    it looks at FWP() values only (emu also calls it while it
+ *                                    reads the scenario, with no hardware behind mcu.h)
  *   FWP(odr_hz)                      the value, anywhere in the firmware
  *
  * Kinds: INT (int32_t), REAL (double), BOOL (int32_t 0/1), WORD (int32_t: the index into the

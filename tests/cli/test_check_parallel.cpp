@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 #include "support/scratch.hpp"
+#include "tools/host/process_pool.hpp"
 
 namespace fs = std::filesystem;
 
@@ -28,22 +29,6 @@ std::string slurp(const fs::path& p) {
     return ss.str();
 }
 
-// Under ASan (the asan preset) each emu process may print, once, a warning about SystemC's
-// coroutine stacks (google/sanitizers#189, #980: no option turns it off), prefixed by its PID:
-// those three lines are not emu's messages, so they are left out of the comparison.
-std::string without_asan_stack_warning(const std::string& err) {
-    std::istringstream in(err);
-    std::string out, line;
-    while (std::getline(in, line)) {
-        if (line.find("WARNING: ASan is ignoring requested __asan_handle_no_return") != std::string::npos ||
-            line == "False positive error reports may follow" ||
-            line == "For details see https://github.com/google/sanitizers/issues/189")
-            continue;
-        out += line + "\n";
-    }
-    return out;
-}
-
 Out check(const std::string& args) {
     const fs::path o = scratch() / "stdout.txt", e = scratch() / "stderr.txt";
     // The children's outputs go to a temporary folder of this test's own, checked empty below.
@@ -51,7 +36,7 @@ Out check(const std::string& args) {
     const int status = std::system(("TMPDIR=" + (scratch() / "tmp").string() + " " + std::string(EMU_BINARY) + " check " +
                                     args + " > " + o.string() + " 2> " + e.string())
                                        .c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(o), without_asan_stack_warning(slurp(e))};
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(o), emu::host::without_asan_stack_warning(slurp(e))};
 }
 
 fs::path scenario(const std::string& rel, const std::string& text) {

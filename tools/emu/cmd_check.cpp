@@ -56,22 +56,6 @@ struct Job {
     std::string spawn_error;
 };
 
-// Under ASan each emu child may print, once, a warning about SystemC's coroutine stacks with its
-// PID in it (google/sanitizers#189): not emu's message, and it would make the JUnit file differ
-// between runs, so it stays out of it (the console still shows it).
-std::string without_asan_stack_warning(const std::string& err) {
-    std::istringstream in(err);
-    std::string out, line;
-    while (std::getline(in, line)) {
-        if (line.find("WARNING: ASan is ignoring requested __asan_handle_no_return") != std::string::npos ||
-            line == "False positive error reports may follow" ||
-            line == "For details see https://github.com/google/sanitizers/issues/189")
-            continue;
-        out += line + "\n";
-    }
-    return out;
-}
-
 // Prints what a serial run would have printed for this job: the child's stderr, then one
 // PASS/FAIL/ERROR line. Returns the job's contribution to the exit code (0, 1 or 2).
 int report(const Job& job, SuiteResult& suite) {
@@ -96,7 +80,7 @@ int report(const Job& job, SuiteResult& suite) {
     };
     if (job.exit_code == 2 || job.exit_code < 0) {
         std::printf("ERROR %s: the scenario did not run (see the message above)\n", job.scenario.c_str());
-        suite.error = job.spawn_error + without_asan_stack_warning(child_stderr);
+        suite.error = job.spawn_error + host::without_asan_stack_warning(child_stderr);
         if (suite.error.empty()) suite.error = "the scenario did not run";
         worst = 2;
         return finish();
@@ -107,7 +91,7 @@ int report(const Job& job, SuiteResult& suite) {
         f >> s;
     } catch (const std::exception&) {
         std::printf("ERROR %s: no summary.json\n", job.scenario.c_str());
-        suite.error = "no summary.json\n" + without_asan_stack_warning(child_stderr);
+        suite.error = "no summary.json\n" + host::without_asan_stack_warning(child_stderr);
         worst = 2;
         return finish();
     }

@@ -74,13 +74,7 @@ std::string error_text(const std::string& raw, const std::string& partial, const
     // Under ASan (the asan preset) an emu process may print, once, three lines about SystemC's
     // coroutine stacks with its PID in them (docs/testing.md): not emu's message, and a PID
     // would make the row differ from run to run.
-    std::istringstream in(raw);
-    std::string err, line;
-    while (std::getline(in, line))
-        if (line.find("WARNING: ASan is ignoring requested __asan_handle_no_return") == std::string::npos &&
-            line != "False positive error reports may follow" &&
-            line != "For details see https://github.com/google/sanitizers/issues/189")
-            err += line + "\n";
+    std::string err = host::without_asan_stack_warning(raw);
     err = replace_all(err, partial, final_dir);  // no machine- or process-specific path in a row
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     if (err.size() > 600) err = "..." + err.substr(err.size() - 600);

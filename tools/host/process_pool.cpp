@@ -1,5 +1,7 @@
 #include "tools/host/process_pool.hpp"
 
+#include <sstream>
+
 #include <sys/wait.h>
 
 #include <csignal>
@@ -64,6 +66,19 @@ bool run_pool(std::size_t n, unsigned jobs, const std::function<PoolTask(std::si
         running.erase(it);
     }
     return true;
+}
+
+std::string without_asan_stack_warning(const std::string& stderr_text) {
+    std::istringstream in(stderr_text);
+    std::string out, line;
+    while (std::getline(in, line)) {
+        if (line.find("WARNING: ASan is ignoring requested __asan_handle_no_return") != std::string::npos ||
+            line == "False positive error reports may follow" ||
+            line == "For details see https://github.com/google/sanitizers/issues/189")
+            continue;
+        out += line + "\n";
+    }
+    return out;
 }
 
 }  // namespace emu::host

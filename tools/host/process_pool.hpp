@@ -25,6 +25,11 @@ struct PoolEnd {
 // every task in index order (task i only after every task before it). Returns false, after
 // sending SIGTERM to the children still running and waiting for them, if stop() says so
 // (checked whenever a child ends or a signal interrupts the wait); tasks not reported by then are not.
+// A child emu's stderr without the three lines an ASan build may print once about SystemC's
+// coroutine stacks (google/sanitizers#189; no option turns them off): not emu's message, and
+// they hold the child's PID, so a report quoting them would differ from run to run.
+std::string without_asan_stack_warning(const std::string& stderr_text);
+
 bool run_pool(std::size_t n, unsigned jobs, const std::function<PoolTask(std::size_t)>& make,
               const std::function<void(std::size_t, const PoolEnd&)>& done,
               const std::function<bool()>& stop = [] { return false; });

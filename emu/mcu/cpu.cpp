@@ -456,6 +456,8 @@ void Cpu::dispatch(int irq, int priority) {
     last_read_addr_ = 0xFFFF;
     break_loop();
     if (ctx_.trace.enabled()) {
+        // trace.json: the ISR slice's latency, from the flag's rise to the first instruction.
+        ctx_.trace.arg("cpu.irq", "latency_ns", static_cast<std::int64_t>(latency.value() / 1000));
         ctx_.trace.value("cpu.irq", irq, 8, t0);
         ctx_.trace.value("cpu.ipl", ipl(), 4, t0);
     }

@@ -413,6 +413,10 @@ void I2cMaster::complete(const sc_time& t) {
                 // The first byte after (Repeated) Start is the 7-bit address and R/W.
                 // 10-bit addressing (two address bytes) is not modelled.
                 if (b) ack = b->address(static_cast<std::uint8_t>(tx_byte_ >> 1), tx_byte_ & 1, t);
+                if (ctx_.trace.enabled()) {  // trace.json: the transaction's address and direction
+                    ctx_.trace.arg(label_ + ".event", "address", fmt::format("0x{:02X}", tx_byte_ >> 1));
+                    ctx_.trace.arg(label_ + ".event", "read", tx_byte_ & 1);
+                }
             } else if (b) {
                 ack = b->write(tx_byte_, t);
             }

@@ -130,9 +130,13 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     Diagnostics diag;
     diag.set_echo(spec.echo_findings);
     Trace trace;
-    VcdWriter vcd;
-    if (spec.trace_vcd) trace.add(&vcd);
-    PerfettoWriter perfetto;
+    // Both spill sorted runs into the staging folder as the run goes (memory stays flat).
+    VcdWriter vcd(staging_dir + "/.trace.vcd", spec.trace_spill_chunk ? spec.trace_spill_chunk : VcdWriter::kDefaultChunk,
+                  spec.trace_window);
+    if (spec.trace_vcd || spec.trace_logic) trace.add(&vcd);
+    PerfettoWriter perfetto(staging_dir + "/.trace.json",
+                            spec.trace_spill_chunk ? spec.trace_spill_chunk : PerfettoWriter::kDefaultChunk,
+                            spec.trace_window);
     if (spec.trace_perfetto) trace.add(&perfetto);
 
     mcu::Clock clock;
@@ -230,10 +234,10 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
         std::ofstream f(staging_dir + "/uart.bin", std::ios::binary);
         f.write(reinterpret_cast<const char*>(r.uart.data()), static_cast<std::streamsize>(r.uart.size()));
     }
-    if (spec.trace_perfetto) perfetto.write(staging_dir + "/trace.json", t_end);
-    if (spec.trace_vcd) {
-        r.vcd_path = staging_dir + "/trace.vcd";
-        vcd.write(r.vcd_path, t_end);
+    if (spec.trace_perfetto) perfetto.write(staging_dir + "/trace.json", t_end, diag.findings());
+    if (spec.trace_vcd || spec.trace_logic) {
+        if (spec.trace_vcd) r.vcd_path = staging_dir + "/trace.vcd";
+        vcd.write(r.vcd_path, spec.trace_logic ? staging_dir + "/trace_logic.vcd" : std::string(), t_end);
     }
     // truth.csv is written when the PC side first asks for it, keeping the rows it needs in
     // memory (no reading of the text back), or after it, if it did not ask.

@@ -13,6 +13,7 @@
 #include "emu/board/imu_board.hpp"
 #include "emu/mcu/fw_params.hpp"
 #include "emu/sim/live_uart_spec.hpp"
+#include "emu/sim/trace_window.hpp"
 #include "tools/host/pipeline.hpp"
 #include "models/motion/trajectory.hpp"
 
@@ -56,6 +57,11 @@ struct RunSpec {
     bool sosc_crystal = true;
     bool trace_vcd = false;
     bool trace_perfetto = false;  // trace.json (Chrome trace events, Perfetto)
+    bool trace_logic = false;     // trace_logic.vcd: trace.vcd with vectors split into bits (sigrok)
+    TraceWindow trace_window;     // --trace-window: the part of the run the traces cover
+    // Changes a trace writer keeps in memory before it spills a sorted run to the staging
+    // folder; 0: the writers' defaults. Tests make it tiny to check the output does not change.
+    std::size_t trace_spill_chunk = 0;
     bool progress = false;       // progress line on stderr (emu/sim/progress.hpp; the CLI's default, not with -q)
     bool progress_terminal = false;  // stderr is a terminal: one line redrawn (else a line every few seconds)
     bool echo_findings = false;  // print findings to stderr as they happen

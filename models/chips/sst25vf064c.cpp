@@ -293,6 +293,8 @@ void Sst25vf064c::start_busy(const sc_time& t, const sc_time& duration, std::uin
     busy_address_ = address;
     busy_what_ = what;
     if (trace_ && trace_->enabled()) {
+        trace_->arg(name_ + ".busy", "operation", what);  // trace.json: the BUSY slice's args
+        trace_->arg(name_ + ".busy", "address", fmt::format("0x{:06X}", address));
         trace_->wire(name_ + ".busy", 1, t);
         trace_->wire(name_ + ".busy", 0, busy_until_);
     }

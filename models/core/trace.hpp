@@ -19,6 +19,11 @@ public:
     // A small integer signal changed (CPU state, IPL, ISR level, FIFO fill).
     virtual void value(const std::string& signal, std::int64_t v, unsigned width,
                        const sc_core::sc_time& t) = 0;
+    // A detail of the slice that signal's current change opened, or if none is open, of the
+    // next one it opens (trace.json args: I2C address, flash operation, ISR latency). Call it
+    // in time order with the signal's own reports. Sinks that draw no slices ignore it.
+    virtual void arg(const std::string& /*signal*/, const char* /*key*/, std::int64_t /*v*/) {}
+    virtual void arg(const std::string& /*signal*/, const char* /*key*/, const std::string& /*text*/) {}
 };
 
 // Fans out to any number of sinks; does nothing when it has none (the usual, fast case).
@@ -31,6 +36,12 @@ public:
     }
     void value(const std::string& s, std::int64_t v, unsigned width, const sc_core::sc_time& t) {
         for (unsigned i = 0; i < count_; ++i) sinks_[i]->value(s, v, width, t);
+    }
+    void arg(const std::string& s, const char* key, std::int64_t v) {
+        for (unsigned i = 0; i < count_; ++i) sinks_[i]->arg(s, key, v);
+    }
+    void arg(const std::string& s, const char* key, const std::string& text) {
+        for (unsigned i = 0; i < count_; ++i) sinks_[i]->arg(s, key, text);
     }
 
 private:

@@ -44,6 +44,7 @@ constexpr const char* kDescription =
 
 // Every file `emu run` may write into --out.
 constexpr const char* kOutputFiles[] = {"summary.json", "timing.json",     "uart.bin",        "trace.vcd",
+                                        "trace_logic.vcd",
                                         "flash.bin",    "truth.csv",       "truth_accel.csv", "truth_gyro.csv",
                                         "trace.json",   "imu.csv",         "ticks.csv",       "orientation.csv",
                                         "orientation_gyro.csv", "motion.csv", "plots"};
@@ -148,8 +149,8 @@ bool read_live_options(const LiveOptions& o, emu::sim::LiveUartSpec& spec) {
 }
 
 int run_command(const std::string& scenario_path, std::string out, const std::string& firmware,
-                const std::vector<std::string>& traces, const std::vector<std::string>& sets, bool quiet, bool plots,
-                const LiveOptions& live) {
+                const std::vector<std::string>& traces, const std::string& trace_window, std::size_t trace_spill,
+                const std::vector<std::string>& sets, bool quiet, bool plots, const LiveOptions& live) {
     emu::cli::Scenario sc;
     try {
         sc = emu::cli::load_scenario(scenario_path, firmware, sets);
@@ -162,9 +163,29 @@ int run_command(const std::string& scenario_path, std::string out, const std::st
     }
     for (const auto& t : traces) {
         if (t == "vcd") sc.spec.trace_vcd = true;
+        else if (t == "logic") sc.spec.trace_logic = true;
         else if (t == "perfetto" || t == "json") sc.spec.trace_perfetto = true;
         else {
-            std::fprintf(stderr, "emu run: --trace: unknown trace kind '%s' (kinds: vcd, perfetto)\n", t.c_str());
+            std::fprintf(stderr, "emu run: --trace: unknown trace kind '%s' (kinds: vcd, logic, perfetto)\n", t.c_str());
+            return 2;
+        }
+    }
+    if (trace_spill) {
+        if (traces.empty()) {
+            std::fprintf(stderr, "emu run: --trace-spill needs --trace (vcd, logic or perfetto)\n");
+            return 2;
+        }
+        sc.spec.trace_spill_chunk = trace_spill;
+    }
+    if (!trace_window.empty()) {
+        if (traces.empty()) {
+            std::fprintf(stderr, "emu run: --trace-window needs --trace (vcd, logic or perfetto): there is no trace to cut\n");
+            return 2;
+        }
+        try {
+            sc.spec.trace_window = emu::sim::parse_trace_window(trace_window);
+        } catch (const std::invalid_argument& e) {
+            std::fprintf(stderr, "emu run: %s\n", e.what());
             return 2;
         }
     }
@@ -257,6 +278,8 @@ int sc_main(int argc, char** argv) {
 
     std::string scenario, out, firmware;
     std::vector<std::string> traces, sets;
+    std::string trace_window;
+    std::size_t trace_spill = 0;
     LiveOptions live;
     bool quiet = false, plots = false;
     auto* run = app.add_subcommand("run", "Run a scenario on the emulated board and write its outputs.");
@@ -267,9 +290,25 @@ int sc_main(int argc, char** argv) {
     run->add_option("--firmware", firmware, "Firmware module (.so built with emu_add_firmware) or name; "
                                             "overrides the scenario's firmware:");
     run->add_option("--trace", traces, "Traces to write, comma-separated: vcd (trace.vcd: pins, CPU state and IPL, for GTKWave), "
+                                       "logic (trace_logic.vcd: the same with vectors split into 1-bit wires, for sigrok-cli and "
+                                       "PulseView), "
                                        "perfetto (trace.json: ISR slices, sleep, I2C transactions, flash busy, FIFO and "
-                                       "battery counters, for ui.perfetto.dev)")
+                                       "battery counters, findings, for ui.perfetto.dev)")
         ->delimiter(',');
+    run->add_option("--trace-window", trace_window,
+                    "FROM:TO in seconds (e.g. 10:20): the traces cover only this part of the run, starting "
+                    "with every signal's value at FROM");
+    run->add_option("--trace-spill", trace_spill,
+                    "Changes a trace keeps in memory before it writes a sorted run to the output's staging "
+                    "folder (default 262144 for VCD, 65536 for trace.json); the files are the same bytes "
+                    "whatever it is")
+        ->check(CLI::Validator(
+            [](std::string& v) {
+                return v.find_first_not_of("0123456789") == std::string::npos && v.find_first_not_of('0') != std::string::npos
+                           ? std::string()
+                           : "expected a whole number of changes, 1 or more (e.g. 100000), not '" + v + "'";
+            },
+            "CHANGES"));
     run->add_option("--set", sets, "Override a scenario key, e.g. --set device.accel.clock_ppm=20000 or a firmware parameter, "
                                    "--set firmware.params.accel_odr_hz=200 (emu fw info NAME lists them) "
                                    "(repeatable; applied after include:)");
@@ -312,7 +351,7 @@ int sc_main(int argc, char** argv) {
     try {
         if (*run) {
             live.realtime_given = run->count("--realtime") > 0;
-            return run_command(scenario, out, firmware, traces, sets, quiet, plots, live);
+            return run_command(scenario, out, firmware, traces, trace_window, trace_spill, sets, quiet, plots, live);
         }
         if (*check.sub) return check.run();
         if (*sweep.sub) return sweep.run();

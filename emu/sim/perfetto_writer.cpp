@@ -115,7 +115,9 @@ void PerfettoWriter::arg(const std::string& signal, const char* key, std::int64_
         ++o.addresses;
         return;
     }
-    args_for(signal)[key] = v;
+    // An ISR's latency is of the ISR it enters, not of one it interrupts (nesting).
+    if (signal == "cpu.irq") pending_[signal][key] = v;
+    else args_for(signal)[key] = v;
 }
 
 void PerfettoWriter::arg(const std::string& signal, const char* key, const std::string& text) {

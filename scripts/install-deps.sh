@@ -11,6 +11,7 @@ packages=(
   zlib1g-dev                                     # the BROAD trials in data/broad (.cols.gz)
   clang libclang-rt-14-dev                       # scripts/fuzz.sh: libFuzzer, ASan, UBSan runtimes
   python3-serial picocom tmux                    # the live-UART tests (emu run --uart): pyserial, a terminal
+  sigrok-cli gtkwave                             # trace tests: sigrok reads trace_logic.vcd, vcd2fst/fst2vcd trace.vcd
 )                                                # (libclang-rt is only a Recommends of clang)
 missing=()
 for p in "${packages[@]}"; do

@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -163,4 +164,28 @@ TEST_CASE("fw params cli: emu fw info lists the parameters with defaults, limits
     const auto missing = emu_cmd("fw info no_such_firmware");
     CHECK(missing.exit_code == 2);
     CHECK(missing.text.find("no_such_firmware") != std::string::npos);
+}
+
+TEST_CASE("fw params cli: the PC side reads the counts at the firmware's ranges - a 2000 deg/s, 8 g run scores as well as the default") {
+    // The log records counts, not units: at +-2000 deg/s a count is 1/16.4 deg/s, at +-8 g
+    // 1/1024 g. Read at the defaults' 131 and 4096, the rates come out 8x too small and gravity
+    // 4x too small, and the fused inclination is off by degrees (2.1 deg on walk.yaml).
+    const std::string walk = std::string(EMU_SOURCE_DIR) + "/scenarios/walk.yaml";
+    double incl[2];
+    int k = 0;
+    for (const char* set : {"", "--set device.gyro.range_dps=2000 --set device.accel.range_g=8"}) {
+        const fs::path out = scratch() / (k ? "wide" : "default");
+        const auto r = emu_cmd("run " + walk + " -q --out " + out.string() + " --set duration_s=20 " + set);
+        CAPTURE(r.text);
+        REQUIRE(r.exit_code <= 1);
+        const auto s = summary_of(out);
+        incl[k++] = s["orientation"]["inclination_rmse_deg"].get<double>();
+        if (k == 2) {
+            CHECK(s["firmware_params"]["gyro_range_dps"] == 2000);
+            CHECK(s["firmware_params"]["accel_range_g"] == 8);
+        }
+    }
+    CHECK(incl[0] < 0.6);
+    CHECK(incl[1] < 0.6);
+    CHECK(std::abs(incl[1] - incl[0]) < 0.1);
 }

@@ -50,3 +50,19 @@ TEST_CASE("units: through a flash image to imu.csv units, with and without calib
     c.scale = Eigen::Vector3d(2, 1, 1);
     CHECK(sample_units(log.accel.ticks[0].samples[0], SensorKind::accel, &c) == Eigen::Vector3d(0.0, -0.25, 1.0));
 }
+
+TEST_CASE("units: a word at the firmware's other ranges - IMU-3000 65.5/32.8/16.4 LSB per deg/s, MMA8451Q 2048/1024 counts per g") {
+    CHECK(units::gyro_lsb_per_dps(250) == 131.0);
+    CHECK(units::gyro_lsb_per_dps(500) == 65.5);
+    CHECK(units::gyro_lsb_per_dps(1000) == 32.8);
+    CHECK(units::gyro_lsb_per_dps(2000) == 16.4);
+    CHECK(units::accel_counts_per_g(4) == 2048.0);
+    CHECK(units::accel_counts_per_g(8) == 1024.0);
+    // sample_units with a SensorLog's counts_per_unit; 0 is the default range.
+    const std::array<std::int16_t, 3> g = {1640, -164, 0};
+    CHECK(sample_units(g, SensorKind::gyro, nullptr, 16.4).x() == doctest::Approx(100.0).epsilon(1e-12));
+    CHECK(sample_units(g, SensorKind::gyro, nullptr, 0).x() == doctest::Approx(1640 / 131.0).epsilon(1e-12));
+    const std::array<std::int16_t, 3> a = {1024 * 4, 0, 0};  // 1024 counts, left-justified
+    CHECK(sample_units(a, SensorKind::accel, nullptr, 1024).x() == 1.0);
+    CHECK(sample_units(a, SensorKind::accel, nullptr, 0).x() == 0.25);
+}

@@ -202,6 +202,14 @@ void read_firmware_params(const Node& root, Scenario& sc) {
             if (n == "tick_pr1") v = x;
         sc.spec.pipeline.tick_period_s = (v + 1.0) / host::kTimer1Hz;
     }
+    // And reads the counts at the full scales the firmware configured (the log has no units).
+    for (const char* name : {"accel_range_g", "gyro_range_dps"})
+        if (const mcu::FwParam* pr = find_param(table, name)) {
+            double v = pr->default_value;
+            for (const auto& [n, x] : values)
+                if (n == name) v = x;
+            (std::string(name) == "accel_range_g" ? sc.spec.pipeline.accel_range_g : sc.spec.pipeline.gyro_range_dps) = v;
+        }
 }
 
 }  // namespace emu::cli

@@ -95,6 +95,10 @@ struct Damage {
 // What one sensor's region (flash) or section (UART) gave.
 struct SensorLog {
     bool present = false;                   // the region or section was found at all
+    // Counts per g (accelerometer) or per °/s (gyro) at the range the firmware configured; the
+    // log does not record it: 0 = the logger's default (±2 g, ±250 °/s), else from
+    // PipelineOptions (emu run) or summary.json's firmware_params (emu tune).
+    double counts_per_unit = 0;
     std::vector<TickData> ticks;            // accepted ticks, tick numbers strictly increasing
     std::vector<std::uint32_t> lost_ticks;  // tick numbers in the log's range with no data here
     std::vector<std::uint32_t> overflow_ticks;  // accepted ticks with the overflow bit

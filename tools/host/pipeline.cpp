@@ -1,4 +1,5 @@
 #include "tools/host/pipeline.hpp"
+#include "tools/host/units.hpp"
 
 #include <cmath>
 #include <algorithm>
@@ -269,6 +270,8 @@ Json pipeline(const std::string& dir, const PipelineOptions& o, const RunInMemor
     std::string used;
     DecodedLog log = decode_run_source(dir, o.source, used, mem ? mem->uart : nullptr, mem ? mem->flash : nullptr);
     log.tick_period_s = o.tick_period_s;
+    log.accel.counts_per_unit = units::accel_counts_per_g(o.accel_range_g);
+    log.gyro.counts_per_unit = units::gyro_lsb_per_dps(o.gyro_range_dps);
     pc["source"] = used;
     pc["ticks"] = log.tick_count();
     pc["clean"] = log.clean();

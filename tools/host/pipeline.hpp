@@ -44,6 +44,9 @@ struct PipelineOptions {
     // The firmware's tick period (a run of the logger with firmware parameter tick_pr1 sets it:
     // (PR1 + 1) / 32768 s); the flash log does not record it.
     double tick_period_s = kTickPeriod_s;
+    // The firmware's full scales (the logger's accel_range_g, gyro_range_dps): the counts' units.
+    // The flash log does not record them either.
+    double accel_range_g = 2, gyro_range_dps = 250;
 };
 
 // The pieces of run_pipeline that `emu tune` re-uses to fuse a run folder again with other

@@ -11,9 +11,12 @@ namespace emu::host {
 const char* timebase_name(Timebase t) { return t == Timebase::seed ? "seed" : "resample"; }
 
 
-Eigen::Vector3d sample_units(const std::array<std::int16_t, 3>& w, SensorKind kind, const SensorCal* cal) {
+Eigen::Vector3d sample_units(const std::array<std::int16_t, 3>& w, SensorKind kind, const SensorCal* cal,
+                             double counts_per_unit) {
+    const bool acc = kind == SensorKind::accel;
+    const double c = counts_per_unit > 0 ? counts_per_unit : acc ? units::kAccelCountsPerG : units::kGyroLsbPerDps;
     Eigen::Vector3d v;
-    for (int a = 0; a < 3; ++a) v[a] = kind == SensorKind::accel ? units::accel_g(w[a]) : units::gyro_dps(w[a]);
+    for (int a = 0; a < 3; ++a) v[a] = acc ? units::accel_g(w[a], c) : units::gyro_dps(w[a], c);
     return cal ? cal->apply(v) : v;
 }
 
@@ -153,7 +156,7 @@ SensorTimeline estimate_timeline(const SensorLog& log, SensorKind kind, const Se
         for (std::size_t i = b; i < e; ++i)
             for (const auto& w : log.ticks[i].samples) {
                 tl.t_s.push_back(t0s[si] + static_cast<double>(j++) * p);
-                tl.value.push_back(sample_units(w, kind, cal));
+                tl.value.push_back(sample_units(w, kind, cal, log.counts_per_unit));
                 tl.clipped.push_back(sample_clipped(w, kind));
             }
     }
@@ -255,7 +258,7 @@ ImuSeries seed_series(const DecodedLog& log, const Calibration* cal, TimebaseRep
             for (int i = 0; i < kPerTick; ++i) {
                 if (i < static_cast<int>(t.samples.size())) {
                     const auto& w = t.samples[static_cast<std::size_t>(i)];
-                    last = sample_units(w, kind, c);
+                    last = sample_units(w, kind, c, (kind == SensorKind::accel ? log.accel : log.gyro).counts_per_unit);
                     last_bits = sample_clipped(w, kind);
                     have = true;
                 } else if (have) {

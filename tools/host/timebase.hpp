@@ -46,7 +46,9 @@ struct SensorTimeline {
 
 // Samples of a sensor in units: accel_g / gyro_dps of each register word, then the
 // calibration when given (output = scale · (reading - offset)).
-Eigen::Vector3d sample_units(const std::array<std::int16_t, 3>& words, SensorKind kind, const SensorCal* cal);
+// counts_per_unit: SensorLog::counts_per_unit (0: the default range's sensitivity).
+Eigen::Vector3d sample_units(const std::array<std::int16_t, 3>& words, SensorKind kind, const SensorCal* cal,
+                             double counts_per_unit = 0);
 // Bit i set when register word i is at the converter's end (units::accel_at_full_scale,
 // gyro_at_full_scale): ImuSample's accel_clipped / gyro_clipped of that sample. Taken from the
 // raw word, so a calibration does not change it (a calibrated full-scale value is still a bound).

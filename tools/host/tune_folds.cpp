@@ -11,6 +11,7 @@
 
 #include "tools/host/broad.hpp"
 #include "tools/host/broad_reference.hpp"
+#include "tools/host/units.hpp"
 #include "tools/host/calibration.hpp"
 #include "tools/host/csv.hpp"
 #include "tools/host/metrics.hpp"
@@ -144,6 +145,12 @@ TuneFold run_fold(const std::string& dir, const Mount& mount, double score_from_
     // PC side assumed (tools/emu/scenario_firmware.cpp).
     if (s.contains("firmware_params") && s["firmware_params"].contains("tick_pr1") && s["firmware_params"]["tick_pr1"].is_number())
         log.tick_period_s = (s["firmware_params"]["tick_pr1"].get<double>() + 1.0) / kTimer1Hz;
+    if (s.contains("firmware_params") && s["firmware_params"].contains("accel_range_g") &&
+        s["firmware_params"]["accel_range_g"].is_number())
+        log.accel.counts_per_unit = units::accel_counts_per_g(s["firmware_params"]["accel_range_g"].get<double>());
+    if (s.contains("firmware_params") && s["firmware_params"].contains("gyro_range_dps") &&
+        s["firmware_params"]["gyro_range_dps"].is_number())
+        log.gyro.counts_per_unit = units::gyro_lsb_per_dps(s["firmware_params"]["gyro_range_dps"].get<double>());
     Calibration cal;
     if (cal_values)
         cal = calibration_from_json(*cal_values, summary_path.string() + ": pc.calibration_values");

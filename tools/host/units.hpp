@@ -22,6 +22,15 @@ namespace emu::host::units {
 constexpr double kAccelCountsPerG = 4096.0;  // MMA8451Q, ±2 g, 14-bit
 constexpr double kGyroLsbPerDps = 131.0;     // IMU-3000, ±250 °/s, 16-bit
 
+// The sensitivity at another full scale, as the firmware's accel_range_g / gyro_range_dps set it:
+// MMA8451Q 4096/2048/1024 counts/g at ±2/4/8 g (datasheet Table 2, "Sensitivity"); IMU-3000
+// 131/65.5/32.8/16.4 LSB/(°/s) at ±250/500/1000/2000 °/s (datasheet, gyro sensitivity table,
+// FS_SEL 0..3: the printed values, which the chip model uses too, not 131/2^FS_SEL).
+inline double accel_counts_per_g(double range_g) { return kAccelCountsPerG * 2.0 / range_g; }
+inline double gyro_lsb_per_dps(double range_dps) {
+    return range_dps == 500 ? 65.5 : range_dps == 1000 ? 32.8 : range_dps == 2000 ? 16.4 : kGyroLsbPerDps;
+}
+
 // A big-endian signed 16-bit word (MSB first, as the sensors' registers read).
 inline std::int16_t be16(const std::uint8_t* p) {
     return static_cast<std::int16_t>(static_cast<std::uint16_t>(p[0] << 8 | p[1]));
@@ -29,10 +38,14 @@ inline std::int16_t be16(const std::uint8_t* p) {
 
 // The accelerometer's 16-bit register word (left-justified 14-bit sample) in g. The shift
 // is arithmetic (the sign is kept): -4 >> 2 = -1 count.
-inline double accel_g(std::int16_t word) { return static_cast<double>(word >> 2) / kAccelCountsPerG; }
+inline double accel_g(std::int16_t word, double counts_per_g = kAccelCountsPerG) {
+    return static_cast<double>(word >> 2) / counts_per_g;
+}
 
 // The gyro's 16-bit register word in °/s.
-inline double gyro_dps(std::int16_t word) { return static_cast<double>(word) / kGyroLsbPerDps; }
+inline double gyro_dps(std::int16_t word, double lsb_per_dps = kGyroLsbPerDps) {
+    return static_cast<double>(word) / lsb_per_dps;
+}
 
 // Full scale: the converter's end counts. A sample there says only "at least this much" (the
 // true value may lie beyond), whatever range the firmware chose: the ends are counts, not g.

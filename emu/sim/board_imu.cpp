@@ -76,9 +76,11 @@ public:
         for (const auto& v : board_.i2c_main.violations())
             i2c_violations.push_back({{"t_s", v.t.to_seconds()}, {"code", v.code}, {"what", v.what}});
         s["bus"] = {{"i2c", {{"transactions", board_.i2c_main.transactions()},
+                             {"busy_s", board_.i2c_main.busy_s()},
                              {"violation_count", board_.i2c_main.violation_count()},
                              {"violations", i2c_violations}}},
                     {"i2c_aux", {{"transactions", board_.i2c_aux.transactions()},
+                                 {"busy_s", board_.i2c_aux.busy_s()},
                                  {"violation_count", board_.i2c_aux.violation_count()}}},
                     {"spi", {{"bytes", board_.spi.bytes()}, {"violation_count", board_.spi.violation_count()},
                              {"violations", spi_violations}}}};

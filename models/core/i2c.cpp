@@ -135,7 +135,10 @@ std::uint8_t I2cBus::flip(std::uint8_t byte, bool to_target, const sc_core::sc_t
 }
 
 void I2cBus::start(const sc_core::sc_time& t) {
-    if (!in_transaction_) ++transactions_;
+    if (!in_transaction_) {
+        ++transactions_;
+        transaction_start_ = t;
+    }
     in_transaction_ = true;
     addressed_ = false;
     selected_ = nullptr;
@@ -196,6 +199,7 @@ void I2cBus::master_ack(bool ack, const sc_core::sc_time& t) {
 void I2cBus::stop(const sc_core::sc_time& t) {
     if (!in_transaction_) violation(t, "stop-without-start", "STOP without a transaction");
     for (auto* tg : targets_) tg->i2c_stop(t);
+    if (in_transaction_) busy_s_ += (t - transaction_start_).to_seconds();
     in_transaction_ = false;
     addressed_ = false;
     selected_ = nullptr;

@@ -93,6 +93,9 @@ public:
 
     bool busy() const { return in_transaction_; }
     std::uint64_t transactions() const { return transactions_; }
+    // Time the bus has been held, each transaction from its START to its STOP (a repeated START
+    // stays in the transaction): the bus time a design choice costs (docs/design-space.md).
+    double busy_s() const { return busy_s_; }
     struct Violation {
         sc_core::sc_time t;
         std::string code, what;
@@ -114,6 +117,8 @@ private:
         std::uint64_t every, seen = 0;
     };
     std::vector<NackFault> nack_faults_;
+    sc_core::sc_time transaction_start_;
+    double busy_s_ = 0;
     struct SdaFault {
         const FaultSpec* spec;
         bool by_clocks;

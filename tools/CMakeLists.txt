@@ -22,3 +22,11 @@ add_custom_target(results
   DEPENDS emu emu_firmware_all
   USES_TERMINAL
   COMMENT "Regenerating docs/results.md (emu results)")
+
+# docs/design-space.md and its plots, measured anew (about 10 s):
+# cmake --build --preset release --target design-space
+add_custom_target(design-space
+  COMMAND emu design-space --root ${PROJECT_SOURCE_DIR} -j 2
+  DEPENDS emu emu_firmware_all
+  USES_TERMINAL
+  COMMENT "Regenerating docs/design-space.md (emu design-space)")

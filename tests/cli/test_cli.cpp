@@ -311,6 +311,43 @@ TEST_CASE("cli: emu results regenerates docs/results.md and the seed_board calib
     fs::remove_all(dir);
 }
 
+TEST_CASE("cli: emu design-space regenerates docs/design-space.md and its plots exactly as committed") {
+    // The study's numbers and the conclusions computed from them: a run must give the same bytes
+    // (else the committed report is stale: run `emu design-space` and commit). -j 2 here, the
+    // committed file's own -j may differ: the sweeps' rows do not depend on it.
+    const fs::path dir = scratch() / "design-space";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const auto r = run_emu("design-space -j 2 --root " + std::string(EMU_SOURCE_DIR) + " --out " +
+                           (dir / "design-space.md").string());
+    CAPTURE(r.output);
+    REQUIRE(r.exit_code == 0);
+    const fs::path src = EMU_SOURCE_DIR;
+    const std::string md = read_file(dir / "design-space.md");
+    CHECK(md == read_file(src / "docs" / "design-space.md"));
+    for (const char* png : {"gyro_range.png", "odr_tick.png", "flash_write.png", "accel_bus.png"}) {
+        CAPTURE(png);
+        CHECK(read_file(dir / "design-space" / png) == read_file(src / "docs" / "design-space" / png));
+    }
+    // The report names no folder of the run (it would differ between machines).
+    CHECK(md.find(dir.string()) == std::string::npos);
+    CHECK(md.find("/tmp") == std::string::npos);
+    fs::remove_all(dir);
+}
+
+TEST_CASE("cli: emu design-space without its sweep files fails before any run and writes no report") {
+    const fs::path root = scratch() / "root-without-design";
+    fs::remove_all(root);
+    fs::create_directories(root / "sweeps");
+    const auto r = run_emu("design-space --root " + root.string() + " --out " + (root / "d.md").string());
+    CAPTURE(r.output);
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find("sweeps/design/broad07_replay.yaml is missing") != std::string::npos);
+    CHECK(r.output.find("sweep ") == std::string::npos);  // no sweep started
+    CHECK_FALSE(fs::exists(root / "d.md"));
+    fs::remove_all(root);
+}
+
 TEST_CASE("cli: emu results without data/broad fails before any run and writes no report") {
     // A report with "(not run: ...)" holes is no report: the missing input is named, exit 2.
     const fs::path root = scratch() / "root-without-data";

@@ -23,6 +23,7 @@ HostCommand add_score_command(CLI::App& app);
 HostCommand add_plot_command(CLI::App& app);
 HostCommand add_motion_command(CLI::App& app);
 HostCommand add_results_command(CLI::App& app);
+HostCommand add_design_space_command(CLI::App& app);  // docs/design-space.md (cmd_design_space.cpp)
 HostCommand add_tune_command(CLI::App& app);
 HostCommand add_faults_command(CLI::App& app);
 HostCommand add_fw_command(CLI::App& app);  // `emu fw info NAME`: a firmware module's parameters (cmd_fw.cpp)  // not a PC-side command: lists the scenario fault kinds

@@ -274,7 +274,7 @@ int sc_main(int argc, char** argv) {
                "Docs: README.md, docs/scenarios.md (every key), docs/conventions.md (frames),\n"
                "docs/firmware.md, docs/chip-models.md, docs/model-status.md, docs/performance.md;\n"
                "the PC side: docs/decode.md, docs/filters.md, docs/metrics.md, docs/motion.md, docs/plots.md,\n"
-               "docs/results.md");
+               "docs/results.md, docs/design-space.md");
 
     std::string scenario, out, firmware;
     std::vector<std::string> traces, sets;
@@ -337,7 +337,7 @@ int sc_main(int argc, char** argv) {
         emu::cli::add_decode_command(app), emu::cli::add_calibrate_command(app), emu::cli::add_fuse_command(app),
         emu::cli::add_score_command(app), emu::cli::add_motion_command(app), emu::cli::add_plot_command(app),
         emu::cli::add_results_command(app), emu::cli::add_tune_command(app), emu::cli::add_faults_command(app),
-        emu::cli::add_fw_command(app)};
+        emu::cli::add_fw_command(app), emu::cli::add_design_space_command(app)};
 
     try {
         app.parse(argc, argv);

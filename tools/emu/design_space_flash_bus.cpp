@@ -91,10 +91,12 @@ std::string flash_section(const Sweep& s, Plots& plots, const std::string& fig_d
     const Scheme& seed = schemes[0];  // page_per_sample with a chip erase at every start
     md += "**Conclusion** (rule: the fewest ticks lost to the cut, then the fewest page programs, then the fewest "
           "hazards). ";
+    // schemes[1]: the seed's writes keeping the log, so the erase's share of the loss is measured.
+    const double erase_cost = seed.ticks_lost_to_cut() - schemes[1].ticks_lost_to_cut();
     md += fmt::format("The seed's scheme (a page program per sample, a chip erase at every start) runs {} page programs "
-                      "an hour with {} hazards in 20 s, and one power cut costs it {} ticks: the restart erases the "
-                      "log. ",
-                      n(seed.programs_per_h), n(seed.hazards), n(seed.ticks_lost_to_cut()));
+                      "an hour with {} hazards in 20 s, and one power cut costs it {} ticks{}. ",
+                      n(seed.programs_per_h), n(seed.hazards), n(seed.ticks_lost_to_cut()),
+                      erase_cost > 0 ? fmt::format(", {} of them because the restart erases the log", n(erase_cost)) : "");
     md += fmt::format("**Choice: `{}`, {}**: {} ticks lost to the cut, {} page programs an hour ({:.1f} times fewer), "
                       "{} hazards without a cut, a longest ISR of {} µs against {} µs.\n\n",
                       best->write, best->erase == "true" ? "with a chip erase at start" : "keeping the log",

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/run_emu.hpp"
 #include "support/scratch.hpp"
 
 namespace fs = std::filesystem;
@@ -27,17 +28,11 @@ struct Out {
 fs::path scratch() { return emu::test::scratch_folder("fwparams"); }
 
 Out emu_cmd(const std::string& args) {
-    const fs::path log = scratch() / "log.txt";
-    const int status = std::system((std::string(EMU_BINARY) + " " + args + " > " + log.string() + " 2>&1").c_str());
-    std::stringstream ss;
-    ss << std::ifstream(log).rdbuf();
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+    const auto r = emu::test::run_emu_in(args, scratch());
+    return {r.exit_code, r.output};
 }
 
-std::string read_file(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
+using emu::test::read_file;
 
 nlohmann::json summary_of(const fs::path& out) { return nlohmann::json::parse(read_file(out / "summary.json")); }
 

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -25,6 +26,12 @@ inline EmuResult run_emu_in(const std::string& args, const std::filesystem::path
     std::stringstream ss;
     ss << f.rdbuf();
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+}
+
+// A file's bytes ("" if it cannot be read), for comparing outputs.
+inline std::string read_file(const std::filesystem::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
 }
 
 }  // namespace emu::test

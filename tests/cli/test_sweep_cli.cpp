@@ -151,14 +151,14 @@ TEST_CASE("sweep: -j 1, -j 2, shards merged and a killed-then-resumed run give t
         CHECK(slurp(scratch() / "half" / "sweep.json") == json);
     }
     SUBCASE("two shards sharing one folder (a cluster file system), merged there; --shard env from Slurm's variables") {
-        const Out a = run_emu(sweep("shared", "-j 1 --shard env"), "SLURM_ARRAY_TASK_ID=3 SLURM_ARRAY_TASK_MIN=2 SLURM_ARRAY_TASK_COUNT=2");
+        const Out a = run_emu(sweep("one_folder", "-j 1 --shard env"), "SLURM_ARRAY_TASK_ID=3 SLURM_ARRAY_TASK_MIN=2 SLURM_ARRAY_TASK_COUNT=2");
         CHECK(a.out.find("12 in shard 2/2") != std::string::npos);
-        const Out b = run_emu(sweep("shared", "-j 1 --shard env --shard-count 2"), "JOB_COMPLETION_INDEX=0");
+        const Out b = run_emu(sweep("one_folder", "-j 1 --shard env --shard-count 2"), "JOB_COMPLETION_INDEX=0");
         CHECK(b.out.find("12 in shard 1/2") != std::string::npos);
-        const Out m = run_emu("sweep merge " + sweep_file().string() + " --out " + (scratch() / "shared").string());
+        const Out m = run_emu("sweep merge " + sweep_file().string() + " --out " + (scratch() / "one_folder").string());
         CHECK(m.exit_code == 1);
-        CHECK(slurp(scratch() / "shared" / "sweep.csv") == csv);
-        CHECK(slurp(scratch() / "shared" / "sweep.json") == json);
+        CHECK(slurp(scratch() / "one_folder" / "sweep.csv") == csv);
+        CHECK(slurp(scratch() / "one_folder" / "sweep.json") == json);
     }
     SUBCASE("killed part way, then run again: skips what was done, ends with the same results") {
         // Every path before fork(): the scratch folder is named by the pid.

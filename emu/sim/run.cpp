@@ -34,7 +34,8 @@ namespace {
 const sc_time kTransferCap(12 * 3600, SC_SEC);
 
 // Ends the run at the scenario's duration — or later, while a transfer the PC asked for is
-// still coming in (the scenario's duration is the recording time). The end is a real event so the CPU's poll fast-forward and Sleep see it coming.
+// still coming in (the scenario's duration is the recording time). The end is a real event so
+// the CPU's poll fast-forward and Sleep see it coming.
 struct RunControl : sc_core::sc_module {
     SC_HAS_PROCESS(RunControl);
     RunControl(sc_core::sc_module_name n, sc_time end, std::function<bool(const sc_time&)> keep_going)

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "tools/host/spawn.hpp"
 #include "tools/host/broad.hpp"
 
 namespace emu::cli {
@@ -19,10 +20,12 @@ std::string shipped_broad_dir() {
         tried.push_back(dir);
         return fs::exists(host::broad_trial_file(dir.string(), host::broad_trials().front()));
     };
-    char exe[4096];
-    const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n > 0) {
-        exe[n] = 0;
+    std::string exe;
+    try {
+        exe = host::self_exe();
+    } catch (const std::runtime_error&) {
+    }
+    if (!exe.empty()) {
         // bin/ → the build folder → build/ → the clone; a few levels for other build layouts.
         fs::path p = fs::path(exe).parent_path();
         for (int up = 0; up < 4 && p.has_relative_path(); ++up, p = p.parent_path())

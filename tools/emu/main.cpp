@@ -242,6 +242,12 @@ static void suggest_for_typos(CLI::App& app, int argc, char** argv) {
     for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; })) commands.push_back(sub->get_name());
     const auto chosen = app.get_subcommands();
     CLI::App* sub = chosen.empty() ? nullptr : chosen.front();
+    std::vector<std::string> longs;  // the long options that apply: emu's own and the command's
+    for (const CLI::App* owner : {static_cast<const CLI::App*>(&app), static_cast<const CLI::App*>(sub)}) {
+        if (!owner) continue;
+        for (const auto* opt : owner->get_options())
+            for (const auto& l : opt->get_lnames()) longs.push_back(l);
+    }
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (!sub && !a.empty() && a[0] != '-') {
@@ -253,11 +259,6 @@ static void suggest_for_typos(CLI::App& app, int argc, char** argv) {
         }
         if (a.rfind("--", 0) != 0 || a.size() < 3) continue;
         const std::string name = a.substr(2, a.find('=') == std::string::npos ? std::string::npos : a.find('=') - 2);
-        std::vector<std::string> longs;
-        for (const CLI::App* owner : {static_cast<const CLI::App*>(&app), static_cast<const CLI::App*>(sub)}) {
-            if (!owner) continue;
-            for (const auto* opt : owner->get_options()) for (const auto& l : opt->get_lnames()) longs.push_back(l);
-        }
         if (std::find(longs.begin(), longs.end(), name) != longs.end()) continue;
         const std::string n = emu::cli::nearest(name, longs);
         if (!n.empty())

@@ -12,6 +12,7 @@
 
 #include "scenario_keys.hpp"
 #include "tools/host/input_file.hpp"
+#include "tools/host/spawn.hpp"
 
 namespace emu::cli {
 
@@ -25,11 +26,40 @@ bool exists_quietly(const fs::path& p) {
 }
 }  // namespace
 
+namespace {
+// The firmware folder beside the emu binary (bin/firmware), "" if the binary cannot be found.
+fs::path own_firmware_dir() {
+    try {
+        return fs::path(host::self_exe()).parent_path() / "firmware";
+    } catch (const std::runtime_error&) {
+        return {};
+    }
+}
+
+// The modules there, by name, sorted: what a user may give instead of a mistyped one.
+std::vector<std::string> own_modules(const fs::path& dir) {
+    std::vector<std::string> modules;
+    std::error_code ec;
+    if (!dir.empty())
+        for (const auto& e : fs::directory_iterator(dir, ec))
+            if (e.path().extension() == ".so") modules.push_back(e.path().stem().string());
+    std::sort(modules.begin(), modules.end());
+    return modules;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+    std::string list;
+    for (const auto& m : names) list += (list.empty() ? "" : ", ") + m;
+    return list;
+}
+}  // namespace
+
 std::string resolve_firmware(const std::string& name, const std::string& base_dir) {
     if (name.size() > 255 && name.find('/') == std::string::npos)
         throw ScenarioError(fmt::format("firmware '{}...': a name of {} characters; a module's name is its file's "
                                         "(at most 255 characters)",
                                         name.substr(0, 40), name.size()));
+    const fs::path dir = own_firmware_dir();
     const bool is_path = name.find('/') != std::string::npos || fs::path(name).extension() == ".so";
     if (is_path) {
         fs::path p(name);
@@ -38,20 +68,10 @@ std::string resolve_firmware(const std::string& name, const std::string& base_di
         if (!fs::exists(p, ec)) {
             // A module name given with its .so (nope.so): say which modules emu has.
             std::string known;
-            char self[4096];
-            const ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
-            if (len > 0 && p.parent_path() == fs::path(name).parent_path()) {
-                self[len] = 0;
-                std::vector<std::string> modules;
-                std::error_code ec2;
-                for (const auto& e : fs::directory_iterator(fs::path(self).parent_path() / "firmware", ec2))
-                    if (e.path().extension() == ".so") modules.push_back(e.path().stem().string());
-                std::sort(modules.begin(), modules.end());
-                for (const auto& m : modules) known += (known.empty() ? "" : ", ") + m;
-                if (!known.empty())
-                    known = fmt::format(". emu's own modules (give the name alone):{} {}",
-                                        did_you_mean(fs::path(name).stem().string(), modules), known);
-            }
+            const auto modules = own_modules(dir);
+            if (p.parent_path() == fs::path(name).parent_path() && !modules.empty())
+                known = fmt::format(". emu's own modules (give the name alone):{} {}",
+                                    did_you_mean(fs::path(name).stem().string(), modules), joined(modules));
             throw ScenarioError(fmt::format("firmware '{}' not found (looked at {}{}){}", name, p.string(),
                                             ec ? ": " + ec.message() : std::string(), known));
         }
@@ -61,30 +81,13 @@ std::string resolve_firmware(const std::string& name, const std::string& base_di
                                             name, p.string()));
         return fs::absolute(p).string();
     }
-    char exe[4096];
-    const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    std::vector<fs::path> dirs;
-    if (n > 0) {
-        exe[n] = 0;
-        dirs.push_back(fs::path(exe).parent_path() / "firmware");
-    }
-    for (const auto& d : dirs) {
-        const fs::path p = d / (name + ".so");
-        if (exists_quietly(p)) return p.string();
-    }
+    if (!dir.empty() && exists_quietly(dir / (name + ".so"))) return (dir / (name + ".so")).string();
     // What is there, so that a typo shows itself.
-    std::vector<std::string> modules;
-    std::error_code ec;
-    if (!dirs.empty())
-        for (const auto& e : fs::directory_iterator(dirs[0], ec))
-            if (e.path().extension() == ".so") modules.push_back(e.path().stem().string());
-    std::sort(modules.begin(), modules.end());
-    std::string list;
-    for (const auto& m : modules) list += (list.empty() ? "" : ", ") + m;
+    const auto modules = own_modules(dir);
     throw ScenarioError(fmt::format("firmware '{}' not found: no {}.so in {}.{} Modules there: {}. Build it (cmake "
                                     "--build --preset release) or give the path of a module built with emu_add_firmware()",
-                                    name, name, dirs.empty() ? std::string("bin/firmware") : dirs[0].string(),
-                                    did_you_mean(name, modules), list.empty() ? std::string("none") : list));
+                                    name, name, dir.empty() ? std::string("bin/firmware") : dir.string(),
+                                    did_you_mean(name, modules), modules.empty() ? std::string("none") : joined(modules)));
 }
 
 namespace {

@@ -165,7 +165,7 @@ RunResult run(const RunSpec& spec, const std::string& staging_dir) {
     std::unique_ptr<Progress> progress;  // the line on stderr (emu/sim/progress.hpp)
     if (spec.progress)
         progress = std::make_unique<Progress>("progress", end, spec.progress_terminal,
-                                              [&board] { return static_cast<std::uint64_t>(board->uart_received().size()); });
+                                              [&board] { return board->pc() ? static_cast<std::uint64_t>(board->pc()->received().size()) : 0; });
     RunControl control("run_control", end, [&board, host_end_s, host_after_end](const sc_time& now) {
         const double t = now.to_seconds();
         if (host_after_end && t < host_end_s) return true;  // the PC has still to send
